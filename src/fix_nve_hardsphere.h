@@ -1,0 +1,89 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(nve/hardsphere,FixNVEHardsphere);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_NVE_HARDSPHERE_H
+#define LMP_FIX_NVE_HARDSPHERE_H
+
+#include "fix.h"
+
+namespace HardSphere {
+class EventEngine;
+class EventSource;
+}    // namespace HardSphere
+
+namespace LAMMPS_NS {
+
+class FixNVEHardsphere : public Fix {
+ public:
+  FixNVEHardsphere(class LAMMPS *, int, char **);
+  ~FixNVEHardsphere() override;
+
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+  void reset_dt() override;
+  double compute_vector(int) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  // for wall fixes: register an event source for the next drifts
+  void add_source(HardSphere::EventSource *);
+  void remove_source(HardSphere::EventSource *);
+  // the drift acceleration (zero in linear drift mode) and the absolute time of this step
+  const double *drift_gravity() const { return gdrift; }
+
+ protected:
+  enum { LINEAR, BALLISTIC };
+  enum { OVERLAP_ERROR, OVERLAP_WARN, OVERLAP_IGNORE };
+  int drift_mode, overlap_mode;
+  double gravity[3], gdrift[3];
+  double vmin, tc;
+  int maxevents;
+  double dtv, dtf;
+  bool spin;
+  int nwarn;
+
+  double *lastcoll;    // per-atom absolute time of the last collision (TC model)
+
+  class PairHardsphere *pair;
+  HardSphere::EventEngine *engine;
+
+  // statistics: this step and totals
+  double step_stats[5];    // collisions, source events, max events, dissipated, virial trace
+  double totals[8];    // collisions, source events, dissipated, vmin, tc, cap, expansions, steps
+
+  // gather buffers
+  std::vector<int> counts, displs, order, slot_of;
+  std::vector<double> sendbuf, recvbuf;
+
+  void gather(bool with_dynamics);
+  void scatter();
+  void check_overlaps();
+  double current_time() const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,46 @@
+/* ----------------------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// Plugin entry point: registers the HARDSPHERE styles with LAMMPS ("plugin load").
+
+#include "lammpsplugin.h"
+#include "version.h"
+
+#include "fix_nve_hardsphere.h"
+#include "pair_hardsphere.h"
+
+using namespace LAMMPS_NS;
+
+static Pair *pair_hardsphere_creator(LAMMPS *lmp)
+{
+  return new PairHardsphere(lmp);
+}
+
+static Fix *fix_nve_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixNVEHardsphere(lmp, argc, argv);
+}
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  lammpsplugin_t plugin;
+  auto register_plugin = (lammpsplugin_regfunc) regfunc;
+
+  plugin.version = LAMMPS_VERSION;
+  plugin.author = "The HARDSPHERE developers";
+  plugin.handle = handle;
+
+  plugin.style = "pair";
+  plugin.name = "hardsphere";
+  plugin.info = "hard-sphere collision coefficients (HARDSPHERE)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_hardsphere_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "nve/hardsphere";
+  plugin.info = "hard-sphere event-driven integrator (HARDSPHERE)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_nve_hardsphere_creator;
+  (*register_plugin)(&plugin, lmp);
+}

@@ -1,0 +1,41 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// Instantaneous collision of two rough solid spheres (I = 2/5 m R^2), and of a sphere with a
+// wall of infinite mass. LAMMPS-free.
+//
+// n is the unit vector from body 1 to body 2 at contact. The contact-point relative velocity is
+//   u = v1 - v2 + (R1 w1 + R2 w2) x n,  u_n = (u.n) n,  u_t = u - u_n.
+// The impulse on body 1 is J = -mu (1 + e_n) u_n - (2/7) mu (1 - e_t) u_t (on body 2: -J), which
+// gives u_n' = -e_n u_n and u_t' = e_t u_t, conserves linear momentum and each body's angular
+// momentum about the contact point, and dissipates
+//   (mu/2) [ (1 - e_n^2) u_n^2 + (2/7) (1 - e_t^2) u_t^2 ].
+// With spin off (e_t = 1 everywhere), the angular terms are skipped.
+
+#ifndef HS_COLLISION_H
+#define HS_COLLISION_H
+
+namespace HardSphere {
+
+struct CollisionResult {
+  double impulse[3];    // impulse J applied to body 1 (body 2 gets -J)
+  double un;            // normal component u.n before the collision (< 0 when approaching)
+  double dissipated;    // kinetic energy lost
+};
+
+// Two spheres. v1, v2, w1, w2 are updated in place; w1 and w2 may be null when spin is false.
+CollisionResult collide_spheres(const double *n, double m1, double m2, double r1, double r2,
+                                double *v1, double *v2, double *w1, double *w2, double en,
+                                double et, bool spin);
+
+// A sphere (body 1) against a wall of infinite mass. n points from the sphere centre to the wall
+// contact point; vwall is the velocity of the wall's material point at the contact (translation,
+// oscillation, rotation). w may be null when spin is false.
+CollisionResult collide_wall(const double *n, double m, double r, double *v, double *w,
+                             const double *vwall, double en, double et, bool spin);
+
+}    // namespace HardSphere
+
+#endif

@@ -1,0 +1,23 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// Contact-time solvers (LAMMPS-free).
+
+#ifndef HS_CONTACT_H
+#define HS_CONTACT_H
+
+namespace HardSphere {
+
+// Time until two spheres in relative straight-line motion touch.
+// dx = x2 - x1, dv = v2 - v1, s = R1 + R2. Returns a negative value when they never meet
+// (receding, or a miss). An overlapping pair that approaches returns 0 (it collides at once);
+// an overlapping pair that recedes returns -1 (it is left to separate).
+// Uses t = c / (-b + sqrt(b^2 - a c)) with a = dv.dv, b = dx.dv, c = dx.dx - s^2, free of
+// cancellation for grazing and near-contact pairs.
+double pair_contact_time(const double *dx, const double *dv, double s);
+
+}    // namespace HardSphere
+
+#endif

@@ -1,0 +1,318 @@
+/* ----------------------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// pair_style hardsphere: per type pair collision model (normal and tangential restitution) for
+// the hard-sphere integrator fix nve/hardsphere. Adds no force; the collisions are resolved by
+// the fix. Sets the cutoff from the per-type maximum radius so that neighbor lists and ghost
+// atoms cover contact range.
+
+#include "pair_hardsphere.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix.h"
+#include "memory.h"
+#include "modify.h"
+#include "potential_file_reader.h"
+#include "tokenizer.h"
+
+#include "hs_event_engine.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+
+using namespace LAMMPS_NS;
+
+/* ---------------------------------------------------------------------- */
+
+PairHardsphere::PairHardsphere(LAMMPS *lmp) :
+    Pair(lmp), e_n(nullptr), e_t(nullptr), maxrad(nullptr), maxrad_all(0.0),
+    table_(new HardSphere::CoeffTable)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  no_virial_fdotr_compute = 1;
+  finitecutflag = 1;
+}
+
+PairHardsphere::~PairHardsphere()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(e_n);
+    memory->destroy(e_t);
+    delete[] maxrad;
+  }
+  delete table_;
+}
+
+/* ----------------------------------------------------------------------
+   no forces: collisions are impulsive and resolved by fix nve/hardsphere
+------------------------------------------------------------------------- */
+
+void PairHardsphere::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+}
+
+void PairHardsphere::allocate()
+{
+  allocated = 1;
+  const int np1 = atom->ntypes + 1;
+  memory->create(setflag, np1, np1, "pair:setflag");
+  for (int i = 1; i < np1; i++)
+    for (int j = i; j < np1; j++) setflag[i][j] = 0;
+  memory->create(cutsq, np1, np1, "pair:cutsq");
+  memory->create(e_n, np1, np1, "pair:e_n");
+  memory->create(e_t, np1, np1, "pair:e_t");
+  maxrad = new double[np1];
+  for (int i = 0; i < np1; i++) maxrad[i] = 0.0;
+}
+
+void PairHardsphere::settings(int narg, char **arg)
+{
+  if (narg > 0)
+    error->all(FLERR, 1, "Illegal pair_style hardsphere command: unexpected argument {}", arg[0]);
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J e_n e_t
+   pair_coeff * * file.hardsphere name_1 ... name_ntypes
+------------------------------------------------------------------------- */
+
+void PairHardsphere::coeff(int narg, char **arg)
+{
+  if (narg < 3) utils::missing_cmd_args(FLERR, "pair_coeff hardsphere", error);
+  if (!allocated) allocate();
+
+  if (!utils::is_double(arg[2])) {
+    if (strcmp(arg[0], "*") != 0 || strcmp(arg[1], "*") != 0)
+      error->all(FLERR, "Pair_coeff hardsphere with a parameter file must use * * for the types");
+    if (narg != 3 + atom->ntypes)
+      error->all(FLERR,
+                 "Pair_coeff hardsphere with a parameter file needs one material name per atom "
+                 "type: expected {} names, got {}",
+                 atom->ntypes, narg - 3);
+    read_file(arg[2], narg - 3, &arg[3]);
+    return;
+  }
+
+  if (narg != 4)
+    error->all(FLERR, "Incorrect number of args for pair_coeff hardsphere: expected I J e_n e_t, got "
+               "{} arguments", narg);
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double en = utils::numeric(FLERR, arg[2], false, lmp);
+  const double et = utils::numeric(FLERR, arg[3], false, lmp);
+  if (en < 0.0 || en > 1.0)
+    error->all(FLERR, 2, "Pair_coeff hardsphere e_n = {} is out of range: it must be in [0, 1]",
+               en);
+  if (et < -1.0 || et > 1.0)
+    error->all(FLERR, 3, "Pair_coeff hardsphere e_t = {} is out of range: it must be in [-1, 1]",
+               et);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      e_n[i][j] = en;
+      e_t[i][j] = et;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients (no type pair set)");
+}
+
+/* ----------------------------------------------------------------------
+   parameter file: lines "material1 material2 e_n e_t"; '#' starts a comment
+------------------------------------------------------------------------- */
+
+void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
+{
+  std::map<std::pair<std::string, std::string>, std::pair<double, double>> entries;
+  if (comm->me == 0) {
+    PotentialFileReader reader(lmp, file, "hardsphere");
+    char *line;
+    while ((line = reader.next_line(4))) {
+      try {
+        ValueTokenizer values(line);
+        std::string m1 = values.next_string();
+        std::string m2 = values.next_string();
+        const double en = values.next_double();
+        const double et = values.next_double();
+        if (en < 0.0 || en > 1.0 || et < -1.0 || et > 1.0)
+          error->one(FLERR,
+                     "Hardsphere parameter file {}: e_n = {} must be in [0, 1] and e_t = {} in "
+                     "[-1, 1] for {} {}",
+                     file, en, et, m1, m2);
+        entries[{m1, m2}] = {en, et};
+        entries[{m2, m1}] = {en, et};
+      } catch (TokenizerException &e) {
+        error->one(FLERR, "Invalid line in hardsphere parameter file {}: {}", file, e.what());
+      }
+    }
+  }
+  // broadcast the table as a flat list of the pairs needed
+  const int ntypes = atom->ntypes;
+  std::vector<double> vals(2 * (ntypes + 1) * (ntypes + 1), -2.0);
+  if (comm->me == 0) {
+    for (int i = 1; i <= ntypes; i++)
+      for (int j = i; j <= ntypes; j++) {
+        if (strcmp(names[i - 1], "NULL") == 0 || strcmp(names[j - 1], "NULL") == 0) continue;
+        auto it = entries.find({names[i - 1], names[j - 1]});
+        if (it == entries.end())
+          error->one(FLERR, "Hardsphere parameter file {} has no entry for materials {} {}", file,
+                     names[i - 1], names[j - 1]);
+        vals[2 * (i * (ntypes + 1) + j)] = it->second.first;
+        vals[2 * (i * (ntypes + 1) + j) + 1] = it->second.second;
+      }
+  }
+  MPI_Bcast(vals.data(), vals.size(), MPI_DOUBLE, 0, world);
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      const double en = vals[2 * (i * (ntypes + 1) + j)];
+      if (en < -1.0) continue;
+      e_n[i][j] = en;
+      e_t[i][j] = vals[2 * (i * (ntypes + 1) + j) + 1];
+      setflag[i][j] = 1;
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairHardsphere::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "Pair style hardsphere requires atom attributes radius and rmass "
+               "(use atom_style sphere)");
+
+  // per-type maximum radius from existing atoms and from insertion fixes
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, 0.0), global(ntypes + 1, 0.0);
+  for (auto &ifix : modify->get_fix_list()) {
+    if (!utils::strmatch(ifix->style, "^pour") && !utils::strmatch(ifix->style, "^deposit"))
+      continue;
+    for (int i = 1; i <= ntypes; i++) {
+      auto *r = (double *) ifix->extract("radius", i);
+      if (r && *r > 0.0) local[i] = MAX(local[i], *r);
+    }
+  }
+  double *radius = atom->radius;
+  int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) local[type[i]] = MAX(local[type[i]], radius[i]);
+  MPI_Allreduce(local.data(), global.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+  maxrad_all = 0.0;
+  for (int i = 1; i <= ntypes; i++) {
+    maxrad[i] = global[i];
+    maxrad_all = MAX(maxrad_all, maxrad[i]);
+  }
+  // no neighbor list is requested: the collision engine finds its own candidate pairs
+}
+
+/* ----------------------------------------------------------------------
+   mixing: e_n geometric (default) or arithmetic; e_t geometric with sign when both have the
+   same sign, else arithmetic
+------------------------------------------------------------------------- */
+
+double PairHardsphere::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) {
+    if (mix_flag == SIXTHPOWER)
+      error->all(FLERR, "Pair style hardsphere does not support pair_modify mix sixthpower");
+    if (setflag[i][i] == 0 || setflag[j][j] == 0)
+      error->all(FLERR, "Pair hardsphere coefficients for types {} {} are not set and cannot be "
+                 "mixed: set {} {} and {} {} or the pair itself", i, j, i, i, j, j);
+    const double ni = e_n[i][i], nj = e_n[j][j], ti = e_t[i][i], tj = e_t[j][j];
+    if (mix_flag == ARITHMETIC) {
+      e_n[i][j] = 0.5 * (ni + nj);
+      e_t[i][j] = 0.5 * (ti + tj);
+    } else {
+      e_n[i][j] = sqrt(ni * nj);
+      e_t[i][j] = (ti * tj >= 0.0) ? ((ti < 0.0 || tj < 0.0) ? -1.0 : 1.0) * sqrt(ti * tj)
+                                   : 0.5 * (ti + tj);
+    }
+  }
+  e_n[j][i] = e_n[i][j];
+  e_t[j][i] = e_t[i][j];
+
+  // keep the engine's table in sync
+  const int ntypes = atom->ntypes;
+  if (table_->ntypes != ntypes) table_->resize(ntypes);
+  table_->en[i * (ntypes + 1) + j] = table_->en[j * (ntypes + 1) + i] = e_n[i][j];
+  table_->et[i * (ntypes + 1) + j] = table_->et[j * (ntypes + 1) + i] = e_t[i][j];
+
+  double cut = maxrad[i] + maxrad[j];
+  if (cut <= 0.0) cut = 2.0 * maxrad_all;    // type not present yet
+  return cut;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairHardsphere::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        fwrite(&e_n[i][j], sizeof(double), 1, fp);
+        fwrite(&e_t[i][j], sizeof(double), 1, fp);
+      }
+    }
+}
+
+void PairHardsphere::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        if (me == 0) {
+          utils::sfread(FLERR, &e_n[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &e_t[i][j], sizeof(double), 1, fp, nullptr, error);
+        }
+        MPI_Bcast(&e_n[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&e_t[i][j], 1, MPI_DOUBLE, 0, world);
+      }
+    }
+}
+
+void PairHardsphere::write_restart_settings(FILE *fp)
+{
+  fwrite(&mix_flag, sizeof(int), 1, fp);
+}
+
+void PairHardsphere::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &mix_flag, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&mix_flag, 1, MPI_INT, 0, world);
+}
+
+void PairHardsphere::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++) fprintf(fp, "%d %g %g\n", i, e_n[i][i], e_t[i][i]);
+}
+
+void PairHardsphere::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      fprintf(fp, "%d %d %g %g\n", i, j, e_n[i][j], e_t[i][j]);
+}
+
+void *PairHardsphere::extract(const char *str, int &dim)
+{
+  dim = 2;
+  if (strcmp(str, "e_n") == 0) return (void *) e_n;
+  if (strcmp(str, "e_t") == 0) return (void *) e_t;
+  return nullptr;
+}

@@ -1,0 +1,58 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(hardsphere,PairHardsphere);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_HARDSPHERE_H
+#define LMP_PAIR_HARDSPHERE_H
+
+#include "pair.h"
+
+namespace HardSphere {
+struct CoeffTable;
+}
+
+namespace LAMMPS_NS {
+
+class PairHardsphere : public Pair {
+ public:
+  PairHardsphere(class LAMMPS *);
+  ~PairHardsphere() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+  void *extract(const char *, int &) override;
+
+  // restitution table for the collision engine, valid after init()
+  const HardSphere::CoeffTable &table() const { return *table_; }
+  double max_radius() const { return maxrad_all; }
+
+ protected:
+  double **e_n, **e_t;
+  double *maxrad;    // per type maximum radius (atoms, fix pour/deposit)
+  double maxrad_all;
+  HardSphere::CoeffTable *table_;
+
+  virtual void allocate();
+  void read_file(const char *file, int narg, char **names);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# LAMMPS-free kernel tests
+add_executable(test_kernels unit/test_collision.cpp unit/test_contact.cpp unit/test_engine.cpp)
+target_link_libraries(test_kernels PRIVATE hskernels GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Style tests: a LAMMPS instance through the C++ API, the built plugin loaded with "plugin load"
+add_executable(test_styles lammps/main.cpp lammps/test_pair_hardsphere.cpp
+  lammps/test_fix_nve_hardsphere.cpp)
+target_include_directories(test_styles PRIVATE ${LAMMPS_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/lammps)
+target_compile_definitions(test_styles PRIVATE ${LAMMPS_DEFS} OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX
+  HARDSPHERE_PLUGIN="$<TARGET_FILE:hardsphereplugin>"
+  HARDSPHERE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(test_styles PRIVATE LAMMPS::lammps MPI::MPI_CXX GTest::gtest)
+add_dependencies(test_styles hardsphereplugin)
+gtest_discover_tests(test_styles DISCOVERY_TIMEOUT 60 PROPERTIES LABELS styles)
+
+# The same style tests on 2 and 4 ranks
+set(MPIRUN_FLAGS --oversubscribe)
+execute_process(COMMAND id -u OUTPUT_VARIABLE _uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(_uid STREQUAL "0")
+  list(APPEND MPIRUN_FLAGS --allow-run-as-root)
+endif()
+foreach(np 2 4)
+  add_test(NAME mpi${np}_styles
+    COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIRUN_FLAGS}
+      $<TARGET_FILE:test_styles> --gtest_filter=-*Serial*)
+  set_tests_properties(mpi${np}_styles PROPERTIES LABELS mpi TIMEOUT 900
+    ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()

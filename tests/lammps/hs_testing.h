@@ -1,0 +1,82 @@
+// A small fixture for running LAMMPS input through the C++ API with the plugin loaded.
+
+#ifndef HS_TESTING_H
+#define HS_TESTING_H
+
+#include "error.h"
+#include "exceptions.h"
+#include "info.h"
+#include "input.h"
+#include "lammps.h"
+#include "utils.h"
+#include "variable.h"
+
+#include <gtest/gtest.h>
+
+#include <mpi.h>
+
+#include <regex>
+#include <string>
+#include <vector>
+
+extern bool verbose;
+
+class LAMMPSFixture : public ::testing::Test {
+ protected:
+  LAMMPS_NS::LAMMPS *lmp = nullptr;
+
+  void SetUp() override { create(); }
+  void TearDown() override { destroy(); }
+
+  void create()
+  {
+    std::vector<const char *> args = {"test", "-log", "none", "-echo", "none", "-nocite"};
+    if (!verbose) {
+      args.push_back("-screen");
+      args.push_back("none");
+    }
+    lmp = new LAMMPS_NS::LAMMPS(args.size(), (char **) args.data(), MPI_COMM_WORLD);
+    command("plugin load " HARDSPHERE_PLUGIN);
+  }
+  void destroy()
+  {
+    delete lmp;
+    lmp = nullptr;
+  }
+
+  void command(const std::string &line) { lmp->input->one(line); }
+  void commands(const std::vector<std::string> &lines)
+  {
+    for (const auto &l : lines) command(l);
+  }
+  double value(const std::string &expr)
+  {
+    command("variable hs_tmp equal " + expr);
+    return lmp->input->variable->compute_equal("v_hs_tmp");
+  }
+  int nprocs() const
+  {
+    int n;
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
+    return n;
+  }
+};
+
+// Expect a LAMMPS error whose message matches the regex.
+#define EXPECT_LMP_ERROR(regex, cmd)                                                   \
+  do {                                                                                 \
+    bool thrown = false;                                                               \
+    try {                                                                              \
+      cmd;                                                                             \
+    } catch (LAMMPS_NS::LAMMPSAbortException & e) {                                    \
+      thrown = true;                                                                   \
+      ADD_FAILURE() << "abort instead of error: " << e.what();                         \
+    } catch (LAMMPS_NS::LAMMPSException & e) {                                         \
+      thrown = true;                                                                   \
+      EXPECT_TRUE(std::regex_search(std::string(e.what()), std::regex(regex)))         \
+          << "message: " << e.what();                                                  \
+    }                                                                                  \
+    EXPECT_TRUE(thrown) << "no error from: " #cmd;                                     \
+  } while (0)
+
+#endif

@@ -1,0 +1,2 @@
+#include "hs_testing.h"
+TEST_F(LAMMPSFixture, FixPlaceholder) { SUCCEED(); }

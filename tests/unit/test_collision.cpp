@@ -1,0 +1,154 @@
+// Unit tests of the collision kernel against closed-form results and conservation laws.
+
+#include "hs_collision.h"
+#include "hs_vec3.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace HardSphere;
+
+namespace {
+
+struct Body {
+  double m, r, x[3], v[3], w[3];
+  double inertia() const { return 0.4 * m * r * r; }
+};
+
+// Contact-point velocity of body b at point p (lab frame).
+void point_velocity(const Body &b, const double *p, double *u)
+{
+  double d[3] = {p[0] - b.x[0], p[1] - b.x[1], p[2] - b.x[2]};
+  cross3(b.w, d, u);
+  for (int k = 0; k < 3; k++) u[k] += b.v[k];
+}
+
+double kinetic(const Body &b)
+{
+  return 0.5 * b.m * dot3(b.v, b.v) + 0.5 * b.inertia() * dot3(b.w, b.w);
+}
+
+// Angular momentum of a body about point p.
+void ang_mom(const Body &b, const double *p, double *L)
+{
+  double d[3] = {b.x[0] - p[0], b.x[1] - p[1], b.x[2] - p[2]};
+  double mv[3] = {b.m * b.v[0], b.m * b.v[1], b.m * b.v[2]};
+  cross3(d, mv, L);
+  for (int k = 0; k < 3; k++) L[k] += b.inertia() * b.w[k];
+}
+
+}    // namespace
+
+TEST(Collision, HeadOnClosedForm)
+{
+  for (double en : {0.0, 0.3, 0.8, 1.0})
+    for (double ratio : {1.0, 3.0, 0.1}) {
+      const double m1 = 1.0, m2 = ratio, v1 = 2.0, v2 = -0.5;
+      double va[3] = {v1, 0, 0}, vb[3] = {v2, 0, 0};
+      const double n[3] = {1, 0, 0};
+      CollisionResult res = collide_spheres(n, m1, m2, 0.5, 0.7, va, vb, nullptr, nullptr, en,
+                                            1.0, false);
+      // textbook one-dimensional result
+      const double e1 = (m1 * v1 + m2 * v2 - m2 * en * (v1 - v2)) / (m1 + m2);
+      const double e2 = (m1 * v1 + m2 * v2 + m1 * en * (v1 - v2)) / (m1 + m2);
+      EXPECT_NEAR(va[0], e1, 1e-14);
+      EXPECT_NEAR(vb[0], e2, 1e-14);
+      EXPECT_EQ(va[1], 0.0);
+      const double mu = m1 * m2 / (m1 + m2);
+      EXPECT_NEAR(res.dissipated, 0.5 * mu * (1 - en * en) * (v1 - v2) * (v1 - v2), 1e-13);
+    }
+}
+
+TEST(Collision, ObliqueRoughWithSpin)
+{
+  const double ens[] = {0.2, 0.5, 0.9, 1.0};
+  const double ets[] = {-1.0, -0.4, 0.0, 0.5, 0.9, 1.0};
+  for (double en : ens)
+    for (double et : ets)
+      for (double m2 : {1.0, 2.5, 0.2}) {
+        Body a{1.0, 0.5, {0, 0, 0}, {1.0, 0.3, -0.2}, {0.4, -1.0, 2.0}};
+        Body b{m2, 0.8, {0, 0, 0}, {-0.6, 0.1, 0.5}, {-0.3, 0.7, 0.1}};
+        // contact geometry: n from a to b, oblique
+        double n[3] = {0.6, 0.48, 0.64};
+        const double nn = std::sqrt(dot3(n, n));
+        for (double &c : n) c /= nn;
+        for (int k = 0; k < 3; k++) b.x[k] = (a.r + b.r) * n[k];
+        double pc[3];
+        for (int k = 0; k < 3; k++) pc[k] = a.r * n[k];    // contact point
+
+        double ua[3], ub[3], u0[3];
+        point_velocity(a, pc, ua);
+        point_velocity(b, pc, ub);
+        for (int k = 0; k < 3; k++) u0[k] = ua[k] - ub[k];
+        const double un0 = dot3(u0, n);
+        double ut0[3] = {u0[0] - un0 * n[0], u0[1] - un0 * n[1], u0[2] - un0 * n[2]};
+        const double ke0 = kinetic(a) + kinetic(b);
+        double P0[3], La0[3], Lb0[3];
+        for (int k = 0; k < 3; k++) P0[k] = a.m * a.v[k] + b.m * b.v[k];
+        ang_mom(a, pc, La0);
+        ang_mom(b, pc, Lb0);
+
+        CollisionResult res =
+            collide_spheres(n, a.m, b.m, a.r, b.r, a.v, b.v, a.w, b.w, en, et, true);
+
+        point_velocity(a, pc, ua);
+        point_velocity(b, pc, ub);
+        double u1[3];
+        for (int k = 0; k < 3; k++) u1[k] = ua[k] - ub[k];
+        const double un1 = dot3(u1, n);
+        EXPECT_NEAR(un1, -en * un0, 1e-13);
+        for (int k = 0; k < 3; k++) EXPECT_NEAR(u1[k] - un1 * n[k], et * ut0[k], 1e-13);
+        double La1[3], Lb1[3];
+        ang_mom(a, pc, La1);
+        ang_mom(b, pc, Lb1);
+        for (int k = 0; k < 3; k++) {
+          EXPECT_NEAR(a.m * a.v[k] + b.m * b.v[k], P0[k], 1e-13);
+          EXPECT_NEAR(La1[k], La0[k], 1e-13);
+          EXPECT_NEAR(Lb1[k], Lb0[k], 1e-13);
+        }
+        const double mu = a.m * b.m / (a.m + b.m);
+        const double expect = 0.5 * mu *
+            ((1 - en * en) * un0 * un0 + (2.0 / 7.0) * (1 - et * et) * dot3(ut0, ut0));
+        const double ke1 = kinetic(a) + kinetic(b);
+        EXPECT_NEAR(ke0 - ke1, expect, 1e-12);
+        EXPECT_NEAR(res.dissipated, expect, 1e-12);
+      }
+}
+
+TEST(Collision, SmoothSkipsSpin)
+{
+  double va[3] = {1, 0.5, 0}, vb[3] = {0, 0, 0};
+  const double n[3] = {1, 0, 0};
+  collide_spheres(n, 1, 1, 0.5, 0.5, va, vb, nullptr, nullptr, 1.0, 1.0, false);
+  // tangential velocity untouched, normal exchanged
+  EXPECT_DOUBLE_EQ(va[0], 0.0);
+  EXPECT_DOUBLE_EQ(va[1], 0.5);
+  EXPECT_DOUBLE_EQ(vb[0], 1.0);
+}
+
+TEST(Collision, WallInfiniteMass)
+{
+  for (double en : {0.0, 0.5, 0.9})
+    for (double et : {-1.0, 0.0, 0.9}) {
+      Body a{2.0, 0.3, {0, 0, 0}, {0.7, -0.2, -1.5}, {1.0, 2.0, -0.5}};
+      const double n[3] = {0, 0, -1};    // wall below
+      const double vw[3] = {0.1, 0.0, 0.4};
+      double pc[3] = {0, 0, -a.r}, ua[3];
+      point_velocity(a, pc, ua);
+      double u0[3] = {ua[0] - vw[0], ua[1] - vw[1], ua[2] - vw[2]};
+      const double un0 = dot3(u0, n);
+      double ut0[3] = {u0[0] - un0 * n[0], u0[1] - un0 * n[1], u0[2] - un0 * n[2]};
+      double L0[3];
+      ang_mom(a, pc, L0);
+      collide_wall(n, a.m, a.r, a.v, a.w, vw, en, et, true);
+      point_velocity(a, pc, ua);
+      double u1[3] = {ua[0] - vw[0], ua[1] - vw[1], ua[2] - vw[2]};
+      const double un1 = dot3(u1, n);
+      EXPECT_NEAR(un1, -en * un0, 1e-13);
+      for (int k = 0; k < 3; k++) EXPECT_NEAR(u1[k] - un1 * n[k], et * ut0[k], 1e-13);
+      double L1[3];
+      ang_mom(a, pc, L1);    // no torque about the contact point
+      for (int k = 0; k < 3; k++) EXPECT_NEAR(L1[k], L0[k], 1e-13);
+    }
+}

@@ -1,0 +1,350 @@
+// Event-loop tests against analytic and independent results (LAMMPS-free).
+
+#include "hs_event_engine.h"
+#include "hs_vec3.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace HardSphere;
+
+namespace {
+
+// Simple cubic lattice of m^3 unit-diameter spheres at packing fraction eta in a periodic cube,
+// Maxwellian velocities with the centre-of-mass motion removed, scaled to kT = 1.
+double make_gas(EventEngine &e, int m, double eta, unsigned seed, bool spin)
+{
+  const int n = m * m * m;
+  const double L = std::cbrt(n * M_PI / (6.0 * eta));
+  e.resize(n);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double a = L / m;
+  int k = 0;
+  double P[3] = {0, 0, 0};
+  for (int ix = 0; ix < m; ix++)
+    for (int iy = 0; iy < m; iy++)
+      for (int iz = 0; iz < m; iz++, k++) {
+        e.x[3 * k] = (ix + 0.5) * a;
+        e.x[3 * k + 1] = (iy + 0.5) * a;
+        e.x[3 * k + 2] = (iz + 0.5) * a;
+        for (int d = 0; d < 3; d++) {
+          e.v[3 * k + d] = g(rng);
+          e.w[3 * k + d] = spin ? g(rng) : 0.0;
+          P[d] += e.v[3 * k + d];
+        }
+        e.radius[k] = 0.5;
+        e.mass[k] = 1.0;
+        e.type[k] = 1;
+      }
+  double mv2 = 0.0;
+  for (int i = 0; i < n; i++)
+    for (int d = 0; d < 3; d++) {
+      e.v[3 * i + d] -= P[d] / n;
+      mv2 += e.v[3 * i + d] * e.v[3 * i + d];
+    }
+  const double scale = std::sqrt(3.0 * n / mv2);
+  for (double &c : e.v) c *= scale;
+  const double lo[3] = {0, 0, 0}, hi[3] = {L, L, L};
+  const bool per[3] = {true, true, true};
+  e.set_box(lo, hi, per);
+  return L;
+}
+
+double kinetic(const EventEngine &e)
+{
+  double k = 0.0;
+  for (int i = 0; i < e.n; i++) {
+    const double I = 0.4 * e.mass[i] * e.radius[i] * e.radius[i];
+    k += 0.5 * e.mass[i] * dot3(&e.v[3 * i], &e.v[3 * i]) +
+        0.5 * I * dot3(&e.w[3 * i], &e.w[3 * i]);
+  }
+  return k;
+}
+
+// Smallest gap (in units of the contact distance) over all pairs, minimum image, brute force.
+double min_gap(const EventEngine &e, const double *L)
+{
+  double worst = 1e300;
+  for (int i = 0; i < e.n; i++)
+    for (int j = i + 1; j < e.n; j++) {
+      double d[3];
+      for (int k = 0; k < 3; k++) {
+        d[k] = e.x[3 * j + k] - e.x[3 * i + k];
+        if (L) d[k] -= L[k] * std::round(d[k] / L[k]);
+      }
+      const double s = e.radius[i] + e.radius[j];
+      worst = std::min(worst, (std::sqrt(dot3(d, d)) - s) / s);
+    }
+  return worst;
+}
+
+CoeffTable table(double en, double et)
+{
+  CoeffTable c;
+  c.resize(1);
+  c.en[1 * 2 + 1] = en;
+  c.et[1 * 2 + 1] = et;
+  return c;
+}
+
+}    // namespace
+
+TEST(Engine, NewtonsCradle)
+{
+  EventEngine e;
+  e.resize(5);
+  for (int i = 0; i < 5; i++) {
+    e.x[3 * i] = i;    // touching unit spheres
+    e.x[3 * i + 1] = e.x[3 * i + 2] = 0.0;
+    e.radius[i] = 0.5;
+    e.mass[i] = 1.0;
+    e.type[i] = 1;
+  }
+  e.x[0] = -0.25;    // a gap of 0.25 before the first impact
+  e.v[0] = 1.0;
+  const double lo[3] = {-10, -10, -10}, hi[3] = {10, 10, 10};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+  CoeffTable c = table(1.0, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  e.set_params(p);
+  StepStats st = e.step(1.0, nullptr, 0.0);
+  EXPECT_EQ(st.collisions, 4);
+  for (int i = 0; i < 4; i++) EXPECT_NEAR(e.v[3 * i], 0.0, 1e-15);
+  EXPECT_NEAR(e.v[12], 1.0, 1e-15);
+  // the last sphere has moved 1 - 0.25 after the first impact at t = 0.25
+  EXPECT_NEAR(e.x[12], 4.75, 1e-14);
+  EXPECT_NEAR(e.x[0], 0.0, 1e-14);
+}
+
+TEST(Engine, ElasticGasConservesOverMillionCollisions)
+{
+  for (double et : {1.0, -1.0}) {
+    EventEngine e;
+    const double L = make_gas(e, 8, 0.25, 11, et != 1.0);
+    CoeffTable c = table(1.0, et);
+    e.set_coeffs(&c);
+    EngineParams p;
+    p.spin = c.any_rough();
+    e.set_params(p);
+    const double k0 = kinetic(e);
+    int64_t ncoll = 0;
+    double t = 0.0;
+    while (ncoll < 1000000) {
+      StepStats st = e.step(0.05, nullptr, t);
+      ASSERT_FALSE(st.aborted);
+      ncoll += st.collisions;
+      t += 0.05;
+    }
+    EXPECT_NEAR(kinetic(e) / k0 - 1.0, 0.0, 1e-10) << "e_t = " << et;
+    double P[3] = {0, 0, 0};
+    for (int i = 0; i < e.n; i++)
+      for (int d = 0; d < 3; d++) P[d] += e.v[3 * i + d];
+    for (int d = 0; d < 3; d++) EXPECT_NEAR(P[d], 0.0, 1e-10);
+    const double Lb[3] = {L, L, L};
+    EXPECT_GT(min_gap(e, Lb), -1e-10);
+    if (et == -1.0) {
+      // rough elastic spheres exchange energy between translation and rotation
+      double krot = 0.0;
+      for (int i = 0; i < e.n; i++) krot += 0.5 * 0.1 * dot3(&e.w[3 * i], &e.w[3 * i]);
+      EXPECT_GT(krot, 0.0);
+    }
+  }
+}
+
+TEST(Engine, OpenClusterConservesAngularMomentum)
+{
+  // inelastic rough spheres in free space: total angular momentum about the origin is conserved
+  EventEngine e;
+  const int m = 6, n = m * m * m;
+  e.resize(n);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int k = 0;
+  for (int ix = 0; ix < m; ix++)
+    for (int iy = 0; iy < m; iy++)
+      for (int iz = 0; iz < m; iz++, k++) {
+        e.x[3 * k] = 1.05 * ix;
+        e.x[3 * k + 1] = 1.05 * iy;
+        e.x[3 * k + 2] = 1.05 * iz;
+        for (int d = 0; d < 3; d++) {
+          e.v[3 * k + d] = g(rng);
+          e.w[3 * k + d] = g(rng);
+        }
+        e.radius[k] = 0.5 * (1.0 + 0.2 * (k % 3));
+        e.mass[k] = std::pow(e.radius[k] / 0.5, 3);
+        e.type[k] = 1;
+      }
+  // shrink radii where the lattice is too tight for the polydispersity
+  for (int i = 0; i < n; i++) e.radius[i] = std::min(e.radius[i], 0.52);
+  const double lo[3] = {-100, -100, -100}, hi[3] = {100, 100, 100};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+  CoeffTable c = table(0.7, 0.3);
+  e.set_coeffs(&c);
+  e.set_params(EngineParams());
+  auto angmom = [&](double *Lt) {
+    Lt[0] = Lt[1] = Lt[2] = 0.0;
+    for (int i = 0; i < n; i++) {
+      double r[3];
+      cross3(&e.x[3 * i], &e.v[3 * i], r);
+      const double I = 0.4 * e.mass[i] * e.radius[i] * e.radius[i];
+      for (int d = 0; d < 3; d++) Lt[d] += e.mass[i] * r[d] + I * e.w[3 * i + d];
+    }
+  };
+  double L0[3], L1[3];
+  angmom(L0);
+  int64_t ncoll = 0;
+  for (int s = 0; s < 200; s++) ncoll += e.step(0.02, nullptr, s * 0.02).collisions;
+  angmom(L1);
+  EXPECT_GT(ncoll, 500);
+  for (int d = 0; d < 3; d++) EXPECT_NEAR(L1[d], L0[d], 1e-10 * (1.0 + std::fabs(L0[d])));
+  EXPECT_GT(min_gap(e, nullptr), -1e-10);
+}
+
+TEST(Engine, EquationOfStateAndEnskogRate)
+{
+  // eta = 0.25: Carnahan-Starling Z = 3.074, Enskog collision rate 7.02 per particle (kT=m=1)
+  EventEngine e;
+  const double L = make_gas(e, 10, 0.25, 3, false);
+  CoeffTable c = table(1.0, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  e.set_params(p);
+  const double dt = 0.05;
+  double t = 0.0;
+  for (int s = 0; s < 200; s++, t += dt) e.step(dt, nullptr, t);    // equilibrate
+  double vir = 0.0;
+  int64_t ncoll = 0;
+  const int nsteps = 2000;
+  for (int s = 0; s < nsteps; s++, t += dt) {
+    StepStats st = e.step(dt, nullptr, t);
+    vir += st.virial[0] + st.virial[1] + st.virial[2];
+    ncoll += st.collisions;
+  }
+  const double time = nsteps * dt;
+  const double mv2 = 2.0 * kinetic(e);
+  const double Z = 1.0 + vir / (time * mv2);
+  const double eta = 0.25;
+  const double zcs = (1 + eta + eta * eta - eta * eta * eta) / std::pow(1 - eta, 3);
+  EXPECT_NEAR(Z / zcs, 1.0, 0.01) << "Z = " << Z;
+  const double kT = mv2 / (3.0 * e.n);
+  const double ndens = e.n / (L * L * L);
+  const double gs = (1 - eta / 2) / std::pow(1 - eta, 3);
+  const double enskog = 4 * ndens * gs * std::sqrt(M_PI * kT);
+  const double rate = 2.0 * ncoll / (e.n * time);
+  EXPECT_NEAR(rate / enskog, 1.0, 0.02) << "rate = " << rate << " enskog = " << enskog;
+}
+
+TEST(Engine, FastLightSpheresNeverOverlap)
+{
+  // light fast spheres among heavy slow ones at a large step: budgets must grow mid-step
+  EventEngine e;
+  const double L = make_gas(e, 6, 0.35, 9, false);
+  for (int i = 0; i < e.n; i++)
+    if (i % 7 == 0) {
+      e.mass[i] = 1e-3;
+      e.radius[i] = 0.3;
+      for (int d = 0; d < 3; d++) e.v[3 * i + d] *= 30.0;
+    } else {
+      e.mass[i] = 10.0;
+    }
+  CoeffTable c = table(0.9, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  e.set_params(p);
+  const double Lb[3] = {L, L, L};
+  int64_t expansions = 0;
+  for (int s = 0; s < 100; s++) {
+    StepStats st = e.step(0.2, nullptr, 0.2 * s);
+    ASSERT_FALSE(st.aborted);
+    expansions += st.expansions;
+    ASSERT_GT(min_gap(e, Lb), -1e-10) << "step " << s;
+  }
+  EXPECT_GT(expansions, 0);
+}
+
+TEST(Engine, UniformGravityDriftIsExact)
+{
+  // two spheres under gravity: free fall is exact and their collision is the free-space one
+  EventEngine e;
+  e.resize(2);
+  e.x = {0, 0, 10, 3, 0, 10};
+  e.v = {1, 0, 2, -1, 0, 2};
+  e.radius = {0.5, 0.5};
+  e.mass = {1, 1};
+  e.type = {1, 1};
+  const double lo[3] = {-50, -50, -50}, hi[3] = {50, 50, 50};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+  CoeffTable c = table(1.0, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  e.set_params(p);
+  const double g[3] = {0, 0, -9.81};
+  StepStats st = e.step(2.0, g, 0.0);
+  EXPECT_EQ(st.collisions, 1);
+  // they meet at t = 1 and exchange x velocities
+  EXPECT_NEAR(e.x[0], 0.0, 1e-13);
+  EXPECT_NEAR(e.x[3], 3.0, 1e-13);
+  EXPECT_NEAR(e.x[2], 10 + 2 * 2.0 - 0.5 * 9.81 * 4.0, 1e-12);
+  EXPECT_NEAR(e.v[2], 2 - 9.81 * 2.0, 1e-13);
+}
+
+TEST(Engine, CapMakesCollisionsElasticAndNeverHangs)
+{
+  // three spheres in a line with e_n far below the 1D collapse threshold 7 - 4 sqrt(3)
+  EventEngine e;
+  e.resize(3);
+  e.x = {0, 0, 0, 1.1, 0, 0, 2.2, 0, 0};
+  e.v = {1, 0, 0, 0, 0, 0, -1, 0, 0};
+  e.radius = {0.5, 0.5, 0.5};
+  e.mass = {1, 1, 1};
+  e.type = {1, 1, 1};
+  const double lo[3] = {-50, -50, -50}, hi[3] = {50, 50, 50};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+  CoeffTable c = table(0.05, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  p.max_events_particle = 50;
+  e.set_params(p);
+  StepStats st = e.step(1.0, nullptr, 0.0);
+  EXPECT_FALSE(st.aborted);
+  EXPECT_GT(st.cap_hits, 0);
+  EXPECT_LE(st.max_events, 60);
+  EXPECT_GT(min_gap(e, nullptr), -1e-10);
+}
+
+TEST(Engine, VminMakesSlowCollisionsElastic)
+{
+  EventEngine e;
+  e.resize(2);
+  e.x = {0, 0, 0, 1.5, 0, 0};
+  e.v = {0.05, 0, 0, -0.05, 0, 0};
+  e.radius = {0.5, 0.5};
+  e.mass = {1, 1};
+  e.type = {1, 1};
+  const double lo[3] = {-50, -50, -50}, hi[3] = {50, 50, 50};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+  CoeffTable c = table(0.5, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  p.vmin = 0.2;    // approach speed 0.1 is below it
+  e.set_params(p);
+  StepStats st = e.step(10.0, nullptr, 0.0);
+  EXPECT_EQ(st.vmin_hits, 1);
+  EXPECT_NEAR(e.v[0], -0.05, 1e-15);
+  EXPECT_NEAR(st.dissipated, 0.0, 1e-18);
+}
