@@ -147,7 +147,7 @@ void FixNVEHardsphere::init()
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix nve/hardsphere requires atom attributes radius and rmass "
                "(use atom_style sphere)");
-  pair = dynamic_cast<PairHardsphere *>(force->pair_match("^hardsphere", 1));
+  pair = dynamic_cast<PairHardsphere *>(force->pair_match("hardsphere", 1));
   if (!pair)
     error->all(FLERR, "Fix nve/hardsphere requires pair_style hardsphere for its collision "
                "coefficients");

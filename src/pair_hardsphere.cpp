@@ -134,43 +134,49 @@ void PairHardsphere::coeff(int narg, char **arg)
 
 void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
 {
-  std::map<std::pair<std::string, std::string>, std::pair<double, double>> entries;
+  // rank 0 reads and looks up; errors are broadcast so that every rank stops cleanly
+  const int ntypes = atom->ntypes;
+  std::vector<double> vals(2 * (ntypes + 1) * (ntypes + 1), -2.0);
+  std::string errmsg;
   if (comm->me == 0) {
-    PotentialFileReader reader(lmp, file, "hardsphere");
-    char *line;
-    while ((line = reader.next_line(4))) {
-      try {
+    std::map<std::pair<std::string, std::string>, std::pair<double, double>> entries;
+    try {
+      PotentialFileReader reader(lmp, file, "hardsphere");
+      char *line;
+      while (errmsg.empty() && (line = reader.next_line(4))) {
         ValueTokenizer values(line);
         std::string m1 = values.next_string();
         std::string m2 = values.next_string();
         const double en = values.next_double();
         const double et = values.next_double();
         if (en < 0.0 || en > 1.0 || et < -1.0 || et > 1.0)
-          error->one(FLERR,
-                     "Hardsphere parameter file {}: e_n = {} must be in [0, 1] and e_t = {} in "
-                     "[-1, 1] for {} {}",
-                     file, en, et, m1, m2);
+          errmsg = fmt::format("Hardsphere parameter file {}: e_n = {} must be in [0, 1] and "
+                               "e_t = {} in [-1, 1] for {} {}", file, en, et, m1, m2);
         entries[{m1, m2}] = {en, et};
         entries[{m2, m1}] = {en, et};
-      } catch (TokenizerException &e) {
-        error->one(FLERR, "Invalid line in hardsphere parameter file {}: {}", file, e.what());
       }
+    } catch (std::exception &e) {
+      errmsg = fmt::format("Cannot read hardsphere parameter file {}: {}", file, e.what());
     }
-  }
-  // broadcast the table as a flat list of the pairs needed
-  const int ntypes = atom->ntypes;
-  std::vector<double> vals(2 * (ntypes + 1) * (ntypes + 1), -2.0);
-  if (comm->me == 0) {
-    for (int i = 1; i <= ntypes; i++)
-      for (int j = i; j <= ntypes; j++) {
+    for (int i = 1; i <= ntypes && errmsg.empty(); i++)
+      for (int j = i; j <= ntypes && errmsg.empty(); j++) {
         if (strcmp(names[i - 1], "NULL") == 0 || strcmp(names[j - 1], "NULL") == 0) continue;
         auto it = entries.find({names[i - 1], names[j - 1]});
-        if (it == entries.end())
-          error->one(FLERR, "Hardsphere parameter file {} has no entry for materials {} {}", file,
-                     names[i - 1], names[j - 1]);
+        if (it == entries.end()) {
+          errmsg = fmt::format("Hardsphere parameter file {} has no entry for materials {} {}",
+                               file, names[i - 1], names[j - 1]);
+          break;
+        }
         vals[2 * (i * (ntypes + 1) + j)] = it->second.first;
         vals[2 * (i * (ntypes + 1) + j) + 1] = it->second.second;
       }
+  }
+  int len = errmsg.size();
+  MPI_Bcast(&len, 1, MPI_INT, 0, world);
+  if (len > 0) {
+    errmsg.resize(len);
+    MPI_Bcast(&errmsg[0], len, MPI_CHAR, 0, world);
+    error->all(FLERR, errmsg);
   }
   MPI_Bcast(vals.data(), vals.size(), MPI_DOUBLE, 0, world);
   for (int i = 1; i <= ntypes; i++)
