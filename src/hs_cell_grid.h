@@ -9,6 +9,7 @@
 #ifndef HS_CELL_GRID_H
 #define HS_CELL_GRID_H
 
+#include <cmath>
 #include <vector>
 
 namespace HardSphere {
@@ -48,7 +49,7 @@ template <class F> void CellGrid::query(const double *p, double radius, F &&f) c
 {
   int clo[3], chi[3];
   for (int d = 0; d < 3; d++) {
-    const int range = static_cast<int>(radius / width_[d]) + 1;
+    const int range = static_cast<int>(std::ceil(radius / width_[d]));
     const int c = cell_coord(p[d], d);
     clo[d] = c - range;
     chi[d] = c + range;

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Main job: build what is needed (first run only) and run an example with the plugin.
+# Usage: tools/run-example.sh [example] [extra lmp args...]   (default example: cooling)
+# Set NP=2 to run on 2 MPI ranks.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+name=${1:-cooling}
+[ $# -gt 0 ] && shift
+eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"
+dir=$here/examples/$name
+input=$(ls "$dir"/in.* | head -n 1)
+[ -f "$input" ] || { echo "no input deck in $dir" >&2; exit 1; }
+mpi=()
+if [ "${NP:-1}" -gt 1 ]; then
+  mpi=(mpirun -np "$NP" --oversubscribe)
+  [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
+fi
+cd "$dir"
+echo "Running $input with $LAMMPS_PREFIX/bin/lmp" >&2
+"${mpi[@]}" "$LAMMPS_PREFIX/bin/lmp" -in "$(basename "$input")" -log "log.$name" \
+  -var hsplugin "$HARDSPHERE_BUILD/hardsphereplugin.so" "$@"
