@@ -301,6 +301,30 @@ void EventEngine::collide_source(const Event &e, StepStats &st)
 StepStats EventEngine::step(double T, const double *g, double t0)
 {
   StepStats st;
+  events.assign(n, 0);
+  if (n == 0) return st;
+  // Long drifts are split into sub-drifts over which the rms sphere travels about a quarter of
+  // a mean diameter: the candidate lists then stay short whatever the time step. The result is
+  // the same exact event sequence (nothing but the candidate search restarts in between).
+  double v2sum = 0.0, rsum = 0.0;
+  for (int i = 0; i < n; i++) {
+    v2sum += dot3(&v[3 * i], &v[3 * i]);
+    rsum += radius[i];
+  }
+  const double travel = std::sqrt(v2sum / n) * T;
+  const double target = params_.subdrift_travel * (rsum / n);
+  int nsub = 1;
+  if (target > 0.0 && travel > target) nsub = static_cast<int>(std::min(std::ceil(travel / target), 1e4));
+  const double h = T / nsub;
+  for (int k = 0; k < nsub && !st.aborted; k++) {
+    // a sub-drift of length h starting at time offset k h of the step
+    substep(h, g, t0 + k * h, st);
+  }
+  return st;
+}
+
+void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
+{
   T_ = T;
   g_ = g;
   const std::vector<double> xin = x;
@@ -308,7 +332,6 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   x = x0_;
   tloc_.assign(n, 0.0);
   count_.assign(n, 0);
-  events.assign(n, 0);
   budget_.resize(n);
   if (extra_.size() < static_cast<size_t>(n)) extra_.resize(n);
 
@@ -362,7 +385,6 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   }
   for (int i : extra_touched_) extra_[i].clear();
   extra_touched_.clear();
-  return st;
 }
 
 std::vector<EventEngine::Overlap> EventEngine::find_overlaps(double tol, int maxreport) const

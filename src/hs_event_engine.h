@@ -53,6 +53,7 @@ struct EngineParams {
   double max_events_factor = 1e4;   // hard limit on events per drift: factor * (n + 100)
   bool spin = true;                 // apply tangential impulses and update spins
   double budget_margin = 1.2;       // initial budget = margin * max(|v_i|, v_floor) * T
+  double subdrift_travel = 0.5;     // split drifts so the rms sphere moves this many mean radii
 };
 
 struct StepStats {
@@ -154,6 +155,7 @@ class EventEngine {
   double rmax_ = 0.0, bmax_ = 0.0, T_ = 0.0;
   const double *g_ = nullptr;
 
+  void substep(double T, const double *g, double t0, StepStats &st);
   void wrap_positions();
   void build_pairs();
   void push(const Event &e);
