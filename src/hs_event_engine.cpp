@@ -82,7 +82,9 @@ void EventEngine::build_pairs()
   double bsum = 0.0;
   for (int i = 0; i < n; i++) bsum += budget_[i];
   const double bmean = n ? bsum / n : 0.0;
-  grid_.build(glo, ghi, periodic_, 2.0 * rmax_ + 2.0 * bmean, x0_.data(), n);
+  // cells wide enough that most queries (radius R_i + R_max + 2 b_i) span 3 cells per dimension
+  grid_.build(glo, ghi, periodic_, 2.0 * rmax_ + 2.0 * std::min(bmax_, 3.0 * bmean), x0_.data(),
+              n);
 
   pairs_.clear();
   for (int i = 0; i < n; i++) {
