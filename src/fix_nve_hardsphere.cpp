@@ -64,8 +64,10 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
       else if (strcmp(arg[iarg + 1], "ballistic") == 0)
         drift_mode = BALLISTIC;
       else
-        error->all(FLERR, iarg + 1, "Unknown fix nve/hardsphere drift mode {}: use linear or "
-                   "ballistic", arg[iarg + 1]);
+        error->all(FLERR, iarg + 1,
+                   "Unknown fix nve/hardsphere drift mode {}: use linear or "
+                   "ballistic",
+                   arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(arg[iarg], "gravity") == 0) {
       if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere gravity", error);
@@ -97,8 +99,10 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
       else if (strcmp(arg[iarg + 1], "ignore") == 0)
         overlap_mode = OVERLAP_IGNORE;
       else
-        error->all(FLERR, iarg + 1, "Unknown fix nve/hardsphere overlap mode {}: use error, warn "
-                   "or ignore", arg[iarg + 1]);
+        error->all(FLERR, iarg + 1,
+                   "Unknown fix nve/hardsphere overlap mode {}: use error, warn "
+                   "or ignore",
+                   arg[iarg + 1]);
       iarg += 2;
     } else {
       error->all(FLERR, iarg, "Unknown fix nve/hardsphere keyword: {}", arg[iarg]);
@@ -145,16 +149,20 @@ int FixNVEHardsphere::setmask()
 void FixNVEHardsphere::init()
 {
   if (!atom->radius_flag || !atom->rmass_flag)
-    error->all(FLERR, "Fix nve/hardsphere requires atom attributes radius and rmass "
+    error->all(FLERR,
+               "Fix nve/hardsphere requires atom attributes radius and rmass "
                "(use atom_style sphere)");
   pair = dynamic_cast<PairHardsphere *>(force->pair_match("hardsphere", 1));
   if (!pair)
-    error->all(FLERR, "Fix nve/hardsphere requires pair_style hardsphere for its collision "
+    error->all(FLERR,
+               "Fix nve/hardsphere requires pair_style hardsphere for its collision "
                "coefficients");
   for (auto &ifix : modify->get_fix_by_style("^gravity")) {
     if (gravity[0] != 0.0 || gravity[1] != 0.0 || gravity[2] != 0.0)
-      error->all(FLERR, "Fix nve/hardsphere gravity keyword and fix {} ({}) would count gravity "
-                 "twice: use only one of them", ifix->id, ifix->style);
+      error->all(FLERR,
+                 "Fix nve/hardsphere gravity keyword and fix {} ({}) would count gravity "
+                 "twice: use only one of them",
+                 ifix->id, ifix->style);
   }
   if (domain->dimension == 2 && gravity[2] != 0.0)
     error->all(FLERR, "Fix nve/hardsphere gravity must have no z component in 2d");
@@ -237,8 +245,9 @@ void FixNVEHardsphere::gather(bool /*with_dynamics*/)
   // order by atom ID
   order.resize(n);
   for (int k = 0; k < n; k++) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return recvbuf[(size_t) NPACK * a] < recvbuf[(size_t) NPACK * b]; });
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return recvbuf[(size_t) NPACK * a] < recvbuf[(size_t) NPACK * b];
+  });
   engine->resize(n);
   const int mystart = displs[comm->me] / NPACK, myend = mystart + nmine;
   slot_of.resize(nmine);
@@ -293,8 +302,8 @@ void FixNVEHardsphere::check_overlaps()
   gather(false);
   auto ov = engine->find_overlaps(1e-10, 5);
   if (ov.empty()) return;
-  std::string msg = fmt::format("Fix nve/hardsphere found overlapping spheres at step {}:",
-                                update->ntimestep);
+  std::string msg =
+      fmt::format("Fix nve/hardsphere found overlapping spheres at step {}:", update->ntimestep);
   for (const auto &o : ov) {
     const double *bi = &recvbuf[(size_t) NPACK * order[o.i]];
     const double *bj = &recvbuf[(size_t) NPACK * order[o.j]];
@@ -340,12 +349,13 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   HardSphere::StepStats st = engine->step(dtv, gdrift, current_time());
   if (st.aborted) {
     const int s = st.max_events_index;
-    error->all(FLERR, "Fix nve/hardsphere: more than {:.0f} events in one step at step {} "
+    error->all(FLERR,
+               "Fix nve/hardsphere: more than {:.0f} events in one step at step {} "
                "(sphere at {:.6g} {:.6g} {:.6g} had {} events): reduce the time step or raise "
-               "vmin/tc", engine->params().max_events_factor * (engine->n + 100.0),
-               update->ntimestep, s >= 0 ? engine->x[3 * s] : 0.0,
-               s >= 0 ? engine->x[3 * s + 1] : 0.0, s >= 0 ? engine->x[3 * s + 2] : 0.0,
-               s >= 0 ? engine->events[s] : 0);
+               "vmin/tc",
+               engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep,
+               s >= 0 ? engine->x[3 * s] : 0.0, s >= 0 ? engine->x[3 * s + 1] : 0.0,
+               s >= 0 ? engine->x[3 * s + 2] : 0.0, s >= 0 ? engine->events[s] : 0);
   }
   scatter();
 
@@ -365,7 +375,8 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   if (st.cap_hits > 0 && nwarn < NWARN_MAX && comm->me == 0) {
     const int s = st.max_events_index;
     nwarn++;
-    error->warning(FLERR, "Fix nve/hardsphere: {} collisions made elastic at step {} because "
+    error->warning(FLERR,
+                   "Fix nve/hardsphere: {} collisions made elastic at step {} because "
                    "spheres reached maxevents = {} (the busiest had {} events near {:.6g} "
                    "{:.6g} {:.6g}){}",
                    st.cap_hits, update->ntimestep, maxevents, st.max_events, engine->x[3 * s],
@@ -412,16 +423,26 @@ void FixNVEHardsphere::final_integrate()
 double FixNVEHardsphere::compute_vector(int n)
 {
   switch (n) {
-    case 0: return step_stats[0];
-    case 1: return totals[0];
-    case 2: return step_stats[1];
-    case 3: return totals[1];
-    case 4: return step_stats[2];
-    case 5: return step_stats[3];
-    case 6: return totals[2];
-    case 7: return totals[3];
-    case 8: return totals[4];
-    case 9: return totals[5];
+    case 0:
+      return step_stats[0];
+    case 1:
+      return totals[0];
+    case 2:
+      return step_stats[1];
+    case 3:
+      return totals[1];
+    case 4:
+      return step_stats[2];
+    case 5:
+      return step_stats[3];
+    case 6:
+      return totals[2];
+    case 7:
+      return totals[3];
+    case 8:
+      return totals[4];
+    case 9:
+      return totals[5];
   }
   return 0.0;
 }

@@ -40,8 +40,8 @@ void CellGrid::build(const double *lo, const double *hi, const bool *periodic, d
   next_.assign(n, -1);
   // insert in reverse so that each cell lists its points in increasing index order
   for (int i = n - 1; i >= 0; i--) {
-    const int c = (cell_coord(x[3 * i + 2], 2) * ncell_[1] + cell_coord(x[3 * i + 1], 1)) *
-            ncell_[0] +
+    const int c =
+        (cell_coord(x[3 * i + 2], 2) * ncell_[1] + cell_coord(x[3 * i + 1], 1)) * ncell_[0] +
         cell_coord(x[3 * i], 0);
     next_[i] = head_[c];
     head_[c] = i;

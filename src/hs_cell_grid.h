@@ -18,8 +18,8 @@ class CellGrid {
  public:
   // lo/hi: extent of the points (for periodic dimensions the box, into which the points must be
   // wrapped); periodic: per dimension; cell: the smallest cell edge wanted.
-  void build(const double *lo, const double *hi, const bool *periodic, double cell,
-             const double *x, int n);
+  void build(const double *lo, const double *hi, const bool *periodic, double cell, const double *x,
+             int n);
 
   // Calls f(j, off) for each point j and periodic image offset off (added to x_j) with
   // |x_j + off - p| < radius. The order is deterministic.

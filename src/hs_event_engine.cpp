@@ -83,8 +83,7 @@ void EventEngine::build_pairs()
   for (int i = 0; i < n; i++) bsum += budget_[i];
   const double bmean = n ? bsum / n : 0.0;
   // cells wide enough that most queries (radius R_i + R_max + 2 b_i) span 3 cells per dimension
-  grid_.build(glo, ghi, periodic_, 2.0 * rmax_ + 2.0 * std::min(bmax_, 3.0 * bmean), x0_.data(),
-              n);
+  grid_.build(glo, ghi, periodic_, 2.0 * rmax_ + 2.0 * std::min(bmax_, 3.0 * bmean), x0_.data(), n);
 
   pairs_.clear();
   for (int i = 0; i < n; i++) {
@@ -225,8 +224,7 @@ void EventEngine::collide(const Event &e, double t0, StepStats &st)
   advance(i, t);
   advance(j, t);
   double *xi = &x[3 * i], *xj = &x[3 * j];
-  double dx[3] = {xj[0] + pr.off[0] - xi[0], xj[1] + pr.off[1] - xi[1],
-                  xj[2] + pr.off[2] - xi[2]};
+  double dx[3] = {xj[0] + pr.off[0] - xi[0], xj[1] + pr.off[1] - xi[1], xj[2] + pr.off[2] - xi[2]};
   const double dist = std::sqrt(dot3(dx, dx));
   const double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
   double *vi = &v[3 * i], *vj = &v[3 * j];
@@ -250,9 +248,9 @@ void EventEngine::collide(const Event &e, double t0, StepStats &st)
     }
   }
   const bool spin = params_.spin && et != 1.0;
-  CollisionResult res = collide_spheres(nrm, mass[i], mass[j], radius[i], radius[j], vi, vj,
-                                        spin ? &w[3 * i] : nullptr, spin ? &w[3 * j] : nullptr,
-                                        en, et, spin);
+  CollisionResult res =
+      collide_spheres(nrm, mass[i], mass[j], radius[i], radius[j], vi, vj,
+                      spin ? &w[3 * i] : nullptr, spin ? &w[3 * j] : nullptr, en, et, spin);
   st.dissipated += res.dissipated;
   st.collisions++;
   last_collision[i] = last_collision[j] = tabs;
@@ -316,7 +314,8 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   const double travel = std::sqrt(v2sum / n) * T;
   const double target = params_.subdrift_travel * (rsum / n);
   int nsub = 1;
-  if (target > 0.0 && travel > target) nsub = static_cast<int>(std::min(std::ceil(travel / target), 1e4));
+  if (target > 0.0 && travel > target)
+    nsub = static_cast<int>(std::min(std::ceil(travel / target), 1e4));
   const double h = T / nsub;
   for (int k = 0; k < nsub && !st.aborted; k++) {
     // a sub-drift of length h starting at time offset k h of the step

@@ -47,26 +47,26 @@ struct CoeffTable {
 };
 
 struct EngineParams {
-  double vmin = 0.0;                // normal speeds below this collide elastically
-  double tc = 0.0;                  // TC model: elastic if either sphere collided < tc ago
-  int max_events_particle = 1000;   // per sphere per drift; beyond it, collisions are elastic
-  double max_events_factor = 1e4;   // hard limit on events per drift: factor * (n + 100)
-  bool spin = true;                 // apply tangential impulses and update spins
-  double budget_margin = 1.2;       // initial budget = margin * max(|v_i|, v_floor) * T
-  double subdrift_travel = 0.5;     // split drifts so the rms sphere moves this many mean radii
+  double vmin = 0.0;                 // normal speeds below this collide elastically
+  double tc = 0.0;                   // TC model: elastic if either sphere collided < tc ago
+  int max_events_particle = 1000;    // per sphere per drift; beyond it, collisions are elastic
+  double max_events_factor = 1e4;    // hard limit on events per drift: factor * (n + 100)
+  bool spin = true;                  // apply tangential impulses and update spins
+  double budget_margin = 1.2;        // initial budget = margin * max(|v_i|, v_floor) * T
+  double subdrift_travel = 0.5;      // split drifts so the rms sphere moves this many mean radii
 };
 
 struct StepStats {
-  int64_t collisions = 0;           // pair collisions
-  int64_t source_events = 0;        // wall (external source) events
-  int64_t vmin_hits = 0;            // collisions made elastic by vmin
-  int64_t tc_hits = 0;              // collisions made elastic by the TC model
-  int64_t cap_hits = 0;             // collisions made elastic by the per-sphere cap
-  int64_t expansions = 0;           // budget expansions
-  int max_events = 0;               // most events of one sphere in this drift
-  int max_events_index = -1;        // which sphere
-  bool aborted = false;             // hard limit reached: state is not valid
-  double dissipated = 0.0;          // kinetic energy lost
+  int64_t collisions = 0;                   // pair collisions
+  int64_t source_events = 0;                // wall (external source) events
+  int64_t vmin_hits = 0;                    // collisions made elastic by vmin
+  int64_t tc_hits = 0;                      // collisions made elastic by the TC model
+  int64_t cap_hits = 0;                     // collisions made elastic by the per-sphere cap
+  int64_t expansions = 0;                   // budget expansions
+  int max_events = 0;                       // most events of one sphere in this drift
+  int max_events_index = -1;                // which sphere
+  bool aborted = false;                     // hard limit reached: state is not valid
+  double dissipated = 0.0;                  // kinetic energy lost
   double virial[6] = {0, 0, 0, 0, 0, 0};    // sum over collisions of r_ij (x) J_i, owned only
 };
 
@@ -92,12 +92,12 @@ class EventEngine {
  public:
   // Sphere state, filled by the caller before step() and read back after it.
   int n = 0;
-  std::vector<double> x, v, w;             // 3n each; x wrapped into the box by step()
-  std::vector<double> radius, mass;        // n
-  std::vector<int> type;                   // n, 1..ntypes
-  std::vector<double> last_collision;      // n, absolute time of the last collision (TC model)
-  std::vector<char> owned;                 // n, collisions of owned spheres tally the virial
-  std::vector<int> events;                 // n, events of each sphere in the last drift
+  std::vector<double> x, v, w;           // 3n each; x wrapped into the box by step()
+  std::vector<double> radius, mass;      // n
+  std::vector<int> type;                 // n, 1..ntypes
+  std::vector<double> last_collision;    // n, absolute time of the last collision (TC model)
+  std::vector<char> owned;               // n, collisions of owned spheres tally the virial
+  std::vector<int> events;               // n, events of each sphere in the last drift
 
   void resize(int nnew);
   void set_box(const double *lo, const double *hi, const bool *periodic);
@@ -148,8 +148,8 @@ class EventEngine {
   std::vector<double> x0_, tloc_, budget_;
   std::vector<uint32_t> count_;
   std::vector<Pair> pairs_;
-  std::vector<int> adj_start_, adj_;          // CSR adjacency (pair indices)
-  std::vector<std::vector<int>> extra_;       // pairs added by budget expansion
+  std::vector<int> adj_start_, adj_;       // CSR adjacency (pair indices)
+  std::vector<std::vector<int>> extra_;    // pairs added by budget expansion
   std::vector<int> extra_touched_;
   std::vector<Event> heap_;
   double rmax_ = 0.0, bmax_ = 0.0, T_ = 0.0;

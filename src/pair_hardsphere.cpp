@@ -103,8 +103,10 @@ void PairHardsphere::coeff(int narg, char **arg)
   }
 
   if (narg != 4)
-    error->all(FLERR, "Incorrect number of args for pair_coeff hardsphere: expected I J e_n e_t, got "
-               "{} arguments", narg);
+    error->all(FLERR,
+               "Incorrect number of args for pair_coeff hardsphere: expected I J e_n e_t, got "
+               "{} arguments",
+               narg);
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
@@ -151,7 +153,8 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
         const double et = values.next_double();
         if (en < 0.0 || en > 1.0 || et < -1.0 || et > 1.0)
           errmsg = fmt::format("Hardsphere parameter file {}: e_n = {} must be in [0, 1] and "
-                               "e_t = {} in [-1, 1] for {} {}", file, en, et, m1, m2);
+                               "e_t = {} in [-1, 1] for {} {}",
+                               file, en, et, m1, m2);
         entries[{m1, m2}] = {en, et};
         entries[{m2, m1}] = {en, et};
       }
@@ -194,7 +197,8 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
 void PairHardsphere::init_style()
 {
   if (!atom->radius_flag || !atom->rmass_flag)
-    error->all(FLERR, "Pair style hardsphere requires atom attributes radius and rmass "
+    error->all(FLERR,
+               "Pair style hardsphere requires atom attributes radius and rmass "
                "(use atom_style sphere)");
 
   // per-type maximum radius from existing atoms and from insertion fixes
@@ -231,8 +235,10 @@ double PairHardsphere::init_one(int i, int j)
     if (mix_flag == SIXTHPOWER)
       error->all(FLERR, "Pair style hardsphere does not support pair_modify mix sixthpower");
     if (setflag[i][i] == 0 || setflag[j][j] == 0)
-      error->all(FLERR, "Pair hardsphere coefficients for types {} {} are not set and cannot be "
-                 "mixed: set {} {} and {} {} or the pair itself", i, j, i, i, j, j);
+      error->all(FLERR,
+                 "Pair hardsphere coefficients for types {} {} are not set and cannot be "
+                 "mixed: set {} {} and {} {} or the pair itself",
+                 i, j, i, i, j, j);
     const double ni = e_n[i][i], nj = e_n[j][j], ti = e_t[i][i], tj = e_t[j][j];
     if (mix_flag == ARITHMETIC) {
       e_n[i][j] = 0.5 * (ni + nj);

@@ -63,20 +63,20 @@ class LAMMPSFixture : public ::testing::Test {
 };
 
 // Expect a LAMMPS error whose message matches the regex.
-#define EXPECT_LMP_ERROR(pattern, cmd)                                                   \
-  do {                                                                                 \
-    bool thrown = false;                                                               \
-    try {                                                                              \
-      cmd;                                                                             \
-    } catch (LAMMPS_NS::LAMMPSAbortException & e) {                                    \
-      thrown = true;                                                                   \
-      ADD_FAILURE() << "abort instead of error: " << e.what();                         \
-    } catch (LAMMPS_NS::LAMMPSException & e) {                                         \
-      thrown = true;                                                                   \
-      EXPECT_TRUE(std::regex_search(std::string(e.what()), std::regex(pattern)))         \
-          << "message: " << e.what();                                                  \
-    }                                                                                  \
-    EXPECT_TRUE(thrown) << "no error from: " #cmd;                                     \
+#define EXPECT_LMP_ERROR(pattern, cmd)                                           \
+  do {                                                                           \
+    bool thrown = false;                                                         \
+    try {                                                                        \
+      cmd;                                                                       \
+    } catch (LAMMPS_NS::LAMMPSAbortException & e) {                              \
+      thrown = true;                                                             \
+      ADD_FAILURE() << "abort instead of error: " << e.what();                   \
+    } catch (LAMMPS_NS::LAMMPSException & e) {                                   \
+      thrown = true;                                                             \
+      EXPECT_TRUE(std::regex_search(std::string(e.what()), std::regex(pattern))) \
+          << "message: " << e.what();                                            \
+    }                                                                            \
+    EXPECT_TRUE(thrown) << "no error from: " #cmd;                               \
   } while (0)
 
 #endif

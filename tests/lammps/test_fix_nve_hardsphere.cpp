@@ -27,15 +27,16 @@ class FixTest : public LAMMPSFixture {
   {
     const double L = std::cbrt(m * m * m * M_PI / (6.0 * eta));
     const double a = L / m;
-    commands({"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
-              "lattice sc " + std::to_string(1.0 / (a * a * a)),
-              "region b block 0 " + std::to_string(m) + " 0 " + std::to_string(m) + " 0 " +
-                  std::to_string(m),
-              "create_box 1 b", "create_atoms 1 box", "set type 1 diameter 1.0",
-              "set type 1 mass 1.0", "thermo_modify norm no", "compute myke all ke",
-              "velocity all create 1.0 " + std::to_string(seed) + " dist gaussian mom yes loop geom",
-              "pair_style hardsphere",
-              "pair_coeff 1 1 " + std::to_string(en) + " " + std::to_string(et)});
+    commands(
+        {"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
+         "lattice sc " + std::to_string(1.0 / (a * a * a)),
+         "region b block 0 " + std::to_string(m) + " 0 " + std::to_string(m) + " 0 " +
+             std::to_string(m),
+         "create_box 1 b", "create_atoms 1 box", "set type 1 diameter 1.0", "set type 1 mass 1.0",
+         "thermo_modify norm no", "compute myke all ke",
+         "velocity all create 1.0 " + std::to_string(seed) + " dist gaussian mom yes loop geom",
+         "pair_style hardsphere",
+         "pair_coeff 1 1 " + std::to_string(en) + " " + std::to_string(et)});
   }
   double fixvec(int k) { return lmp->modify->get_fix_by_id("hs")->compute_vector(k - 1); }
 };
@@ -89,7 +90,8 @@ TEST_F(FixTest, TwoSpheresObliqueWithSpin)
   const double pc[3] = {2.3 + r1 * n[0], r1 * n[1], 0.0};
   const double xa[3] = {2.3, 0, 0}, xb[3] = {3.5, 0.9, 0};
   auto L = [&](const double *x, const double *v, const double *w, double m, double r, double *out) {
-    double d[3] = {x[0] - pc[0], x[1] - pc[1], x[2] - pc[2]}, mv[3] = {m * v[0], m * v[1], m * v[2]};
+    double d[3] = {x[0] - pc[0], x[1] - pc[1], x[2] - pc[2]},
+           mv[3] = {m * v[0], m * v[1], m * v[2]};
     cross(d, mv, out);
     for (int k = 0; k < 3; k++) out[k] += 0.4 * m * r * r * w[k];
   };
@@ -109,8 +111,7 @@ TEST_F(FixTest, TwoSpheresObliqueWithSpin)
   const double mu = m1 * m2 / (m1 + m2);
   double ut2 = 0.0;
   for (int k = 0; k < 3; k++) ut2 += std::pow(u0[k] - un0 * n[k], 2);
-  const double loss =
-      0.5 * mu * ((1 - en * en) * un0 * un0 + 2.0 / 7.0 * (1 - et * et) * ut2);
+  const double loss = 0.5 * mu * ((1 - en * en) * un0 * un0 + 2.0 / 7.0 * (1 - et * et) * ut2);
   EXPECT_NEAR(fixvec(6), loss, 1e-13);
 }
 
@@ -189,9 +190,10 @@ TEST_F(FixTest, HaffCooling)
   commands({"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
             "lattice fcc " + std::to_string(6 * eta / M_PI), "region b block 0 10 0 10 0 10",
             "create_box 1 b", "create_atoms 1 box", "set type 1 diameter 1.0",
-            "set type 1 mass 1.0", "thermo_modify norm no", "compute myke all ke", "velocity all create 1.0 991 dist gaussian mom yes loop geom",
-            "pair_style hardsphere", "pair_coeff 1 1 " + std::to_string(en) + " 1.0",
-            "fix hs all nve/hardsphere", "timestep 0.02", "run 0"});
+            "set type 1 mass 1.0", "thermo_modify norm no", "compute myke all ke",
+            "velocity all create 1.0 991 dist gaussian mom yes loop geom", "pair_style hardsphere",
+            "pair_coeff 1 1 " + std::to_string(en) + " 1.0", "fix hs all nve/hardsphere",
+            "timestep 0.02", "run 0"});
   const double N = value("atoms"), vol = value("vol");
   const double gs = (1 - eta / 2) / std::pow(1 - eta, 3);
   const double G0 = 4 * (N / vol) * gs * std::sqrt(M_PI);
@@ -239,7 +241,9 @@ TEST_F(FixTest, DensePackingNeverOverlaps)
 TEST_F(FixTest, SameResultOnAnyRankCount)
 {
   auto run = [&](LAMMPS_NS::LAMMPS *l) {
-    auto in = [&](const std::string &c) { l->input->one(c); };
+    auto in = [&](const std::string &c) {
+      l->input->one(c);
+    };
     in("units lj");
     in("atom_style sphere");
     in("boundary p p p");
@@ -254,8 +258,8 @@ TEST_F(FixTest, SameResultOnAnyRankCount)
       for (int j = 0; j < 5; j++)
         for (int k = 0; k < 5; k++)
           for (const auto &b : basis)
-            in(fmt::format("create_atoms 1 single {} {} {} units box", a * (i + b[0]), a * (j + b[1]),
-                           a * (k + b[2])));
+            in(fmt::format("create_atoms 1 single {} {} {} units box", a * (i + b[0]),
+                           a * (j + b[1]), a * (k + b[2])));
     in("group small id 1:500:3");
     in("set group small type 2");
     in("set type 1 diameter 1.0");
@@ -278,8 +282,8 @@ TEST_F(FixTest, SameResultOnAnyRankCount)
   // the reference: the same scene on one rank (every rank runs its own copy); plugins are
   // registered per process, so only one instance may hold the plugin at a time
   destroy();
-  std::vector<const char *> args = {"ref", "-log", "none", "-echo", "none", "-nocite", "-screen",
-                                    "none"};
+  std::vector<const char *> args = {"ref",  "-log",    "none",    "-echo",
+                                    "none", "-nocite", "-screen", "none"};
   auto *ref = new LAMMPS_NS::LAMMPS(args.size(), (char **) args.data(), MPI_COMM_SELF);
   ref->input->one("plugin load " HARDSPHERE_PLUGIN);
   run(ref);
@@ -302,8 +306,8 @@ TEST_F(FixTest, RestartReproducesUninterruptedRun)
     commands({"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
               "lattice fcc 0.4", "region b block 0 4 0 4 0 4", "create_box 1 b",
               "create_atoms 1 box", "set type 1 diameter 1.0", "set type 1 mass 1.0",
-              "velocity all create 1.0 5 dist gaussian mom yes loop geom",
-              "pair_style hardsphere", "pair_coeff 1 1 0.7 0.3"});
+              "velocity all create 1.0 5 dist gaussian mom yes loop geom", "pair_style hardsphere",
+              "pair_coeff 1 1 0.7 0.3"});
   };
   setup();
   commands({"fix hs all nve/hardsphere tc 0.05", "timestep 0.02", "run 150",
@@ -354,7 +358,8 @@ TEST_F(FixTest, BadInput)
             "fix g all gravity 1.0 vector 0 0 -1"});
   EXPECT_LMP_ERROR("would count gravity twice", command("run 0"));
   fresh();
-  commands({"pair_style hardsphere", "pair_coeff 1 1 0.5 0.5", "fix hs all nve/hardsphere overlap warn"});
+  commands({"pair_style hardsphere", "pair_coeff 1 1 0.5 0.5",
+            "fix hs all nve/hardsphere overlap warn"});
   command("run 0");    // warns, runs
   SUCCEED();
 }

@@ -43,8 +43,8 @@ TEST_F(PairTest, GeometricAndArithmeticMixing)
 {
   box(2);
   commands({"pair_style hardsphere", "pair_coeff 1 1 0.4 0.9", "pair_coeff 2 2 0.9 0.4",
-            "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0",
-            "fix hs all nve/hardsphere", "run 0"});
+            "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0", "fix hs all nve/hardsphere",
+            "run 0"});
   EXPECT_NEAR(coeff("e_n", 1, 2), 0.6, 1e-14);
   EXPECT_NEAR(coeff("e_t", 1, 2), 0.6, 1e-14);
   commands({"pair_modify mix arithmetic", "run 0"});
@@ -56,8 +56,8 @@ TEST_F(PairTest, ParameterFile)
   box(2);
   const std::string file = HARDSPHERE_SOURCE_DIR "/potentials/murdoch2012.hardsphere";
   commands({"pair_style hardsphere", "pair_coeff * * " + file + " steel steel",
-            "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0",
-            "fix hs all nve/hardsphere", "run 0"});
+            "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0", "fix hs all nve/hardsphere",
+            "run 0"});
   EXPECT_DOUBLE_EQ(coeff("e_n", 1, 2), 0.5);
   EXPECT_DOUBLE_EQ(coeff("e_t", 2, 2), 0.9);
   EXPECT_LMP_ERROR("no entry for materials steel glass",
@@ -97,8 +97,8 @@ TEST_F(PairTest, RestartKeepsCoefficients)
   box(2);
   const std::string file = "hs_pair_restart_" + std::to_string(nprocs()) + ".rst";
   commands({"pair_style hardsphere", "pair_coeff 1 1 0.5 0.9", "pair_coeff 2 2 0.8 -0.5",
-            "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0",
-            "fix hs all nve/hardsphere", "run 0", "write_restart " + file});
+            "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0", "fix hs all nve/hardsphere",
+            "run 0", "write_restart " + file});
   destroy();
   create();
   commands({"read_restart " + file, "fix hs all nve/hardsphere", "run 0"});

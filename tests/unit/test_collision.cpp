@@ -47,8 +47,8 @@ TEST(Collision, HeadOnClosedForm)
       const double m1 = 1.0, m2 = ratio, v1 = 2.0, v2 = -0.5;
       double va[3] = {v1, 0, 0}, vb[3] = {v2, 0, 0};
       const double n[3] = {1, 0, 0};
-      CollisionResult res = collide_spheres(n, m1, m2, 0.5, 0.7, va, vb, nullptr, nullptr, en,
-                                            1.0, false);
+      CollisionResult res =
+          collide_spheres(n, m1, m2, 0.5, 0.7, va, vb, nullptr, nullptr, en, 1.0, false);
       // textbook one-dimensional result
       const double e1 = (m1 * v1 + m2 * v2 - m2 * en * (v1 - v2)) / (m1 + m2);
       const double e2 = (m1 * v1 + m2 * v2 + m1 * en * (v1 - v2)) / (m1 + m2);
@@ -108,8 +108,8 @@ TEST(Collision, ObliqueRoughWithSpin)
           EXPECT_NEAR(Lb1[k], Lb0[k], 1e-13);
         }
         const double mu = a.m * b.m / (a.m + b.m);
-        const double expect = 0.5 * mu *
-            ((1 - en * en) * un0 * un0 + (2.0 / 7.0) * (1 - et * et) * dot3(ut0, ut0));
+        const double expect =
+            0.5 * mu * ((1 - en * en) * un0 * un0 + (2.0 / 7.0) * (1 - et * et) * dot3(ut0, ut0));
         const double ke1 = kinetic(a) + kinetic(b);
         EXPECT_NEAR(ke0 - ke1, expect, 1e-12);
         EXPECT_NEAR(res.dissipated, expect, 1e-12);

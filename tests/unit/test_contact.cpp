@@ -33,8 +33,8 @@ TEST(Contact, OverlapRules)
 {
   const double dx[3] = {0.9, 0, 0};
   const double in[3] = {-1.0, 0, 0}, out[3] = {1.0, 0, 0};
-  EXPECT_EQ(pair_contact_time(dx, in, 1.0), 0.0);    // approaching overlap: at once
-  EXPECT_LT(pair_contact_time(dx, out, 1.0), 0.0);   // receding overlap: left alone
+  EXPECT_EQ(pair_contact_time(dx, in, 1.0), 0.0);     // approaching overlap: at once
+  EXPECT_LT(pair_contact_time(dx, out, 1.0), 0.0);    // receding overlap: left alone
 }
 
 TEST(Contact, NearContactIsAccurate)

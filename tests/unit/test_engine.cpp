@@ -58,8 +58,8 @@ double kinetic(const EventEngine &e)
   double k = 0.0;
   for (int i = 0; i < e.n; i++) {
     const double I = 0.4 * e.mass[i] * e.radius[i] * e.radius[i];
-    k += 0.5 * e.mass[i] * dot3(&e.v[3 * i], &e.v[3 * i]) +
-        0.5 * I * dot3(&e.w[3 * i], &e.w[3 * i]);
+    k +=
+        0.5 * e.mass[i] * dot3(&e.v[3 * i], &e.v[3 * i]) + 0.5 * I * dot3(&e.w[3 * i], &e.w[3 * i]);
   }
   return k;
 }
