@@ -321,7 +321,11 @@ void FixNVEHardsphere::check_overlaps()
 
 /* ---------------------------------------------------------------------- */
 
-void FixNVEHardsphere::initial_integrate(int vflag)
+/* ----------------------------------------------------------------------
+   half kick by the forces (and torques) of other styles, and by gravity in linear drift mode
+------------------------------------------------------------------------- */
+
+void FixNVEHardsphere::kick()
 {
   double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
   double *rmass = atom->rmass, *radius = atom->radius;
@@ -329,8 +333,6 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   const int nlocal = atom->nlocal;
   const bool kick_g = (drift_mode == LINEAR);
   const bool rot = spin && atom->torque_flag;
-
-  // first half kick: forces of other styles (and gravity in linear drift mode)
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf / rmass[i];
@@ -343,6 +345,11 @@ void FixNVEHardsphere::initial_integrate(int vflag)
       for (int d = 0; d < 3; d++) omega[i][d] += dtirot * torque[i][d];
     }
   }
+}
+
+void FixNVEHardsphere::initial_integrate(int vflag)
+{
+  kick();
 
   // drift with collisions
   gather(true);
@@ -394,24 +401,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
 
 void FixNVEHardsphere::final_integrate()
 {
-  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
-  double *rmass = atom->rmass, *radius = atom->radius;
-  int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  const bool kick_g = (drift_mode == LINEAR);
-  const bool rot = spin && atom->torque_flag;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf / rmass[i];
-    for (int d = 0; d < 3; d++) {
-      v[i][d] += dtfm * f[i][d];
-      if (kick_g) v[i][d] += 0.5 * dtv * gravity[d];
-    }
-    if (rot) {
-      const double dtirot = dtf / (0.4 * rmass[i] * radius[i] * radius[i]);
-      for (int d = 0; d < 3; d++) omega[i][d] += dtirot * torque[i][d];
-    }
-  }
+  kick();
 }
 
 /* ----------------------------------------------------------------------

@@ -77,6 +77,7 @@ class FixNVEHardsphere : public Fix {
   std::vector<int> counts, displs, order, slot_of;
   std::vector<double> sendbuf, recvbuf;
 
+  void kick();
   void gather(bool with_dynamics);
   void scatter();
   void check_overlaps();
