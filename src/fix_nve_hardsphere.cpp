@@ -202,7 +202,7 @@ void FixNVEHardsphere::setup(int /*vflag*/)
    gather the group's spheres on every rank, in atom ID order
 ------------------------------------------------------------------------- */
 
-void FixNVEHardsphere::gather(bool /*with_dynamics*/)
+void FixNVEHardsphere::gather()
 {
   const int nlocal = atom->nlocal;
   int *mask = atom->mask;
@@ -299,7 +299,7 @@ void FixNVEHardsphere::scatter()
 void FixNVEHardsphere::check_overlaps()
 {
   if (overlap_mode == OVERLAP_IGNORE) return;
-  gather(false);
+  gather();
   auto ov = engine->find_overlaps(1e-10, 5);
   if (ov.empty()) return;
   std::string msg =
@@ -352,7 +352,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   kick();
 
   // drift with collisions
-  gather(true);
+  gather();
   HardSphere::StepStats st = engine->step(dtv, gdrift, current_time());
   if (st.aborted) {
     const int s = st.max_events_index;
@@ -377,7 +377,6 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   totals[4] += st.tc_hits;
   totals[5] += st.cap_hits;
   totals[6] += st.expansions;
-  totals[7] += 1;
 
   if (st.cap_hits > 0 && nwarn < NWARN_MAX && comm->me == 0) {
     const int s = st.max_events_index;
@@ -412,29 +411,9 @@ void FixNVEHardsphere::final_integrate()
 
 double FixNVEHardsphere::compute_vector(int n)
 {
-  switch (n) {
-    case 0:
-      return step_stats[0];
-    case 1:
-      return totals[0];
-    case 2:
-      return step_stats[1];
-    case 3:
-      return totals[1];
-    case 4:
-      return step_stats[2];
-    case 5:
-      return step_stats[3];
-    case 6:
-      return totals[2];
-    case 7:
-      return totals[3];
-    case 8:
-      return totals[4];
-    case 9:
-      return totals[5];
-  }
-  return 0.0;
+  const double values[10] = {step_stats[0], totals[0], step_stats[1], totals[1], step_stats[2],
+                             step_stats[3], totals[2], totals[3],     totals[4], totals[5]};
+  return (n >= 0 && n < 10) ? values[n] : 0.0;
 }
 
 void FixNVEHardsphere::add_source(HardSphere::EventSource *s)
@@ -442,9 +421,9 @@ void FixNVEHardsphere::add_source(HardSphere::EventSource *s)
   engine->add_source(s);
 }
 
-void FixNVEHardsphere::remove_source(HardSphere::EventSource *)
+void FixNVEHardsphere::remove_source(HardSphere::EventSource *s)
 {
-  engine->clear_sources();
+  engine->remove_source(s);
 }
 
 /* ----------------------------------------------------------------------
@@ -454,15 +433,15 @@ void FixNVEHardsphere::remove_source(HardSphere::EventSource *)
 void FixNVEHardsphere::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    int size = 8 * sizeof(double);
+    int size = NTOTALS * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(totals, sizeof(double), 8, fp);
+    fwrite(totals, sizeof(double), NTOTALS, fp);
   }
 }
 
 void FixNVEHardsphere::restart(char *buf)
 {
-  memcpy(totals, buf, 8 * sizeof(double));
+  memcpy(totals, buf, NTOTALS * sizeof(double));
 }
 
 void FixNVEHardsphere::grow_arrays(int nmax)

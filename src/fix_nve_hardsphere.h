@@ -70,15 +70,16 @@ class FixNVEHardsphere : public Fix {
   HardSphere::EventEngine *engine;
 
   // statistics: this step and totals
-  double step_stats[5];    // collisions, source events, max events, dissipated, virial trace
-  double totals[8];    // collisions, source events, dissipated, vmin, tc, cap, expansions, steps
+  double step_stats[4];    // collisions, source events, max events, dissipated
+  static constexpr int NTOTALS = 7;
+  double totals[NTOTALS];    // collisions, source events, dissipated, vmin, tc, cap, expansions
 
   // gather buffers
   std::vector<int> counts, displs, order, slot_of;
   std::vector<double> sendbuf, recvbuf;
 
   void kick();
-  void gather(bool with_dynamics);
+  void gather();
   void scatter();
   void check_overlaps();
   double current_time() const;

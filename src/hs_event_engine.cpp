@@ -328,7 +328,7 @@ void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
 {
   T_ = T;
   g_ = g;
-  const std::vector<double> xin = x;
+  xin_ = x;    // reuses the buffer
   wrap_positions();
   x = x0_;
   tloc_.assign(n, 0.0);
@@ -380,7 +380,7 @@ void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
   for (int i = 0; i < n; i++) {
     advance(i, T);
     for (int d = 0; d < 3; d++) {
-      x[3 * i + d] = xin[3 * i + d] + (x[3 * i + d] + gz[d] * hT2 - x0_[3 * i + d]);
+      x[3 * i + d] = xin_[3 * i + d] + (x[3 * i + d] + gz[d] * hT2 - x0_[3 * i + d]);
       v[3 * i + d] += gz[d] * T;
     }
   }

@@ -105,7 +105,11 @@ class EventEngine {
   void set_params(const EngineParams &p) { params_ = p; }
   const EngineParams &params() const { return params_; }
   void add_source(EventSource *s) { sources_.push_back(s); }
-  void clear_sources() { sources_.clear(); }
+  void remove_source(EventSource *s)
+  {
+    for (size_t k = 0; k < sources_.size(); k++)
+      if (sources_[k] == s) sources_.erase(sources_.begin() + k--);
+  }
 
   // Advance all spheres by T under acceleration g (may be null); t0 is the absolute time at
   // the start (for the TC model). Returns the statistics of this drift.
@@ -145,7 +149,7 @@ class EventEngine {
 
   // per drift
   CellGrid grid_;
-  std::vector<double> x0_, tloc_, budget_;
+  std::vector<double> xin_, x0_, tloc_, budget_;
   std::vector<uint32_t> count_;
   std::vector<Pair> pairs_;
   std::vector<int> adj_start_, adj_;       // CSR adjacency (pair indices)
