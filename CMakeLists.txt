@@ -36,7 +36,10 @@ add_library(hskernels STATIC
   src/hs_cell_grid.cpp
   src/hs_collision.cpp
   src/hs_contact.cpp
-  src/hs_event_engine.cpp)
+  src/hs_event_engine.cpp
+  src/hs_root.cpp
+  src/hs_wall.cpp
+  src/hs_wall_motion.cpp)
 target_include_directories(hskernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(hskernels PRIVATE -Wall -Wextra)
 

@@ -35,6 +35,7 @@ void EventEngine::resize(int nnew)
   last_collision.resize(n, -1e300);
   owned.resize(n, 1);
   events.resize(n);
+  mask.resize(n, -1);
 }
 
 void EventEngine::set_box(const double *lo, const double *hi, const bool *periodic)
@@ -161,11 +162,28 @@ void EventEngine::predict_sources(int i, double t)
   if (sources_.empty()) return;
   double xl[3], vl[3];
   lab_state(i, t, xl, vl);
-  const double zero[3] = {0.0, 0.0, 0.0};
   for (int s = 0; s < static_cast<int>(sources_.size()); s++) {
+    if (!active_[s]) continue;
     int which = 0;
-    const double tc = sources_[s]->predict(i, t, T_, xl, vl, g_ ? g_ : zero, radius[i], which);
+    const double tc = sources_[s]->predict(i, t, T_, xl, vl, radius[i], which);
     if (tc >= t && tc < T_) push({tc, i, s, which, count_[i], 0});
+  }
+}
+
+// Sources that a grown budget may now reach get predictions for every sphere from time t on.
+void EventEngine::activate_sources(double t)
+{
+  const double reach = rmax_ + bmax_ + 0.5 * std::sqrt(g_ ? dot3(g_, g_) : 0.0) * T_ * T_;
+  for (int s = 0; s < static_cast<int>(sources_.size()); s++) {
+    if (active_[s] || !sources_[s]->reachable(bblo_, bbhi_, reach)) continue;
+    active_[s] = 1;
+    double xl[3], vl[3];
+    for (int i = 0; i < n; i++) {
+      lab_state(i, t, xl, vl);
+      int which = 0;
+      const double tc = sources_[s]->predict(i, t, T_, xl, vl, radius[i], which);
+      if (tc >= t && tc < T_) push({tc, i, s, which, count_[i], 0});
+    }
   }
 }
 
@@ -187,7 +205,10 @@ void EventEngine::check_budget(int i, double t, StepStats &st)
   st.expansions++;
   const double bnew = params_.budget_margin * need;
   budget_[i] = bnew;
-  bmax_ = std::max(bmax_, bnew);
+  if (bnew > bmax_) {
+    bmax_ = bnew;
+    activate_sources(t);
+  }
   const double ri = radius[i];
   grid_.query(x0, ri + rmax_ + bnew + bmax_, [&](int j, const double *off) {
     if (j == i) return;
@@ -277,15 +298,31 @@ void EventEngine::collide(const Event &e, double t0, StepStats &st)
   predict_sphere(j, t, e.a);
 }
 
-void EventEngine::collide_source(const Event &e, StepStats &st)
+void EventEngine::collide_source(const Event &e, double t0, StepStats &st)
 {
   const int i = e.a;
   const double t = e.t;
   advance(i, t);
+  if (e.which == EventSource::RECHECK) {
+    st.rechecks++;
+    count_[i]++;
+    predict_sphere(i, t, -1);
+    return;
+  }
   double xl[3], vl[3];
   lab_state(i, t, xl, vl);
-  st.dissipated +=
-      sources_[e.src]->resolve(i, t, e.which, xl, vl, &w[3 * i], mass[i], radius[i], params_.spin);
+  SourceContact c;
+  c.vmin = params_.vmin;
+  c.spin = params_.spin;
+  c.capped = events[i] >= params_.max_events_particle;
+  c.tc_recent = params_.tc > 0.0 && t0 + t - last_collision[i] < params_.tc;
+  const SourceResult res =
+      sources_[e.src]->resolve(i, t, e.which, xl, vl, &w[3 * i], mass[i], radius[i], c);
+  st.dissipated += res.dissipated;
+  if (res.guard == 1) st.vmin_hits++;
+  if (res.guard == 2) st.tc_hits++;
+  if (res.guard == 3) st.cap_hits++;
+  last_collision[i] = t0 + t;
   const double g[3] = {g_ ? g_[0] : 0.0, g_ ? g_[1] : 0.0, g_ ? g_[2] : 0.0};
   for (int d = 0; d < 3; d++) v[3 * i + d] = vl[d] - g[d] * t;
   st.source_events++;
@@ -302,6 +339,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
 {
   StepStats st;
   events.assign(n, 0);
+  for (EventSource *s : sources_) s->begin_step(t0, T);
   if (n == 0) return st;
   // Long drifts are split into sub-drifts over which the rms sphere travels about a quarter of
   // a mean diameter: the candidate lists then stay short whatever the time step. The result is
@@ -353,8 +391,26 @@ void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
 
   heap_.clear();
   for (int p = 0; p < static_cast<int>(pairs_.size()); p++) predict_pair(p, 0.0);
-  if (!sources_.empty())
+  if (!sources_.empty()) {
+    // sources that no sphere can reach in this drift are skipped for every sphere
+    for (int d = 0; d < 3; d++) {
+      bblo_[d] = 1e300;
+      bbhi_[d] = -1e300;
+    }
+    for (int i = 0; i < n; i++)
+      for (int d = 0; d < 3; d++) {
+        bblo_[d] = std::min(bblo_[d], x0_[3 * i + d]);
+        bbhi_[d] = std::max(bbhi_[d], x0_[3 * i + d]);
+      }
+    const double zero[3] = {0.0, 0.0, 0.0};
+    const double reach = rmax_ + bmax_ + 0.5 * std::sqrt(g ? dot3(g, g) : 0.0) * T * T;
+    active_.assign(sources_.size(), 0);
+    for (size_t s = 0; s < sources_.size(); s++) {
+      sources_[s]->begin_drift(t0, T, g ? g : zero);
+      active_[s] = sources_[s]->reachable(bblo_, bbhi_, reach) ? 1 : 0;
+    }
     for (int i = 0; i < n; i++) predict_sources(i, 0.0);
+  }
 
   const double limit = params_.max_events_factor * (n + 100.0);
   while (!heap_.empty()) {
@@ -367,9 +423,9 @@ void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
       collide(e, t0, st);
     } else {
       if (e.ci != count_[e.a]) continue;
-      collide_source(e, st);
+      collide_source(e, t0, st);
     }
-    if (st.collisions + st.source_events > limit) {
+    if (st.collisions + st.source_events + st.rechecks > limit) {
       st.aborted = true;
       break;
     }
@@ -386,6 +442,18 @@ void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
   }
   for (int i : extra_touched_) extra_[i].clear();
   extra_touched_.clear();
+}
+
+std::vector<EventEngine::Penetration> EventEngine::find_penetrations(double tol, double t,
+                                                                   int maxreport) const
+{
+  std::vector<Penetration> out;
+  for (int s = 0; s < static_cast<int>(sources_.size()); s++)
+    for (int i = 0; i < n && static_cast<int>(out.size()) < maxreport; i++) {
+      const double depth = sources_[s]->penetration(i, &x[3 * i], radius[i], t);
+      if (depth > tol * radius[i]) out.push_back({i, s, depth});
+    }
+  return out;
 }
 
 std::vector<EventEngine::Overlap> EventEngine::find_overlaps(double tol, int maxreport) const

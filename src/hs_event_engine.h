@@ -59,6 +59,7 @@ struct EngineParams {
 struct StepStats {
   int64_t collisions = 0;                   // pair collisions
   int64_t source_events = 0;                // wall (external source) events
+  int64_t rechecks = 0;                     // re-predictions requested by sources
   int64_t vmin_hits = 0;                    // collisions made elastic by vmin
   int64_t tc_hits = 0;                      // collisions made elastic by the TC model
   int64_t cap_hits = 0;                     // collisions made elastic by the per-sphere cap
@@ -70,22 +71,54 @@ struct StepStats {
   double virial[6] = {0, 0, 0, 0, 0, 0};    // sum over collisions of r_ij (x) J_i, owned only
 };
 
-class EventEngine;
+// What the engine tells an event source when it resolves one of its events: the guards of the
+// integrator that apply to this contact.
+struct SourceContact {
+  double vmin = 0.0;         // normal speeds below this are elastic
+  bool tc_recent = false;    // the sphere collided less than tc ago (TC model): elastic
+  bool capped = false;       // the sphere reached max_events_particle: elastic
+  bool spin = false;         // tangential impulses and spins are active
+};
 
-// A source of external events (e.g. a wall). Positions and velocities passed in are real-frame
-// (lab) values at time t within the drift.
+struct SourceResult {
+  double dissipated = 0.0;    // kinetic energy lost
+  int guard = 0;              // 0 none, 1 vmin, 2 tc, 3 cap made the contact elastic
+};
+
+// A source of external events (e.g. a wall). Times passed to predict and resolve are relative
+// to the start of the current drift (sub-drift); begin_drift gives its absolute start time.
+// Positions and velocities are real-frame (lab) values at that time.
 class EventSource {
  public:
+  static constexpr int RECHECK = -1;    // 'which' of an event that only re-predicts the sphere
+
   virtual ~EventSource() = default;
-  // Earliest contact of sphere i in [t, tend) given its lab position x and velocity v at t,
-  // under the drift acceleration g. Returns the contact time or a negative value if none;
-  // 'which' may identify the sub-surface for resolve().
+  // Once per step (before its drifts), with the absolute start time and the step length.
+  virtual void begin_step(double /*t0*/, double /*dt*/) {}
+  // Before each drift: absolute start time t0, length T, drift acceleration g (never null).
+  virtual void begin_drift(double /*t0*/, double /*T*/, const double * /*g*/) {}
+  // Whether any sphere whose start position lies in [lo, hi] and which moves at most 'reach'
+  // (its radius included) during the drift can touch this source. An unreachable source costs
+  // nothing per sphere. Called after begin_drift, again when a budget grows.
+  virtual bool reachable(const double * /*lo*/, const double * /*hi*/, double /*reach*/)
+  {
+    return true;
+  }
+  // Earliest contact of sphere i in [t, tend) given its lab position x and velocity v at t.
+  // Returns the contact time or a negative value if none; 'which' identifies the sub-surface
+  // for resolve(), or RECHECK for an event at which the sphere is only predicted again (used
+  // by bounded searches that have not finished within their budget of iterations).
   virtual double predict(int i, double t, double tend, const double *x, const double *v,
-                         const double *g, double radius, int &which) = 0;
-  // Apply the collision of sphere i at time t; x, v, w are lab values and v, w are updated.
-  // Returns the kinetic energy dissipated.
-  virtual double resolve(int i, double t, int which, const double *x, double *v, double *w,
-                         double mass, double radius, bool spin) = 0;
+                         double radius, int &which) = 0;
+  // Apply the contact of sphere i at time t; x, v, w are lab values and v, w are updated.
+  virtual SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
+                               double mass, double radius, const SourceContact &c) = 0;
+  // Depth by which sphere i (lab position x, absolute time t) is behind or inside the source's
+  // surfaces (0 when it is on the allowed side); for input checks.
+  virtual double penetration(int /*i*/, const double * /*x*/, double /*radius*/, double /*t*/)
+  {
+    return 0.0;
+  }
 };
 
 class EventEngine {
@@ -98,6 +131,7 @@ class EventEngine {
   std::vector<double> last_collision;    // n, absolute time of the last collision (TC model)
   std::vector<char> owned;               // n, collisions of owned spheres tally the virial
   std::vector<int> events;               // n, events of each sphere in the last drift
+  std::vector<int> mask;                 // n, group bits (read by event sources)
 
   void resize(int nnew);
   void set_box(const double *lo, const double *hi, const bool *periodic);
@@ -121,6 +155,13 @@ class EventEngine {
     double depth;
   };
   std::vector<Overlap> find_overlaps(double tol, int maxreport) const;
+  // Spheres behind or inside a source's surfaces by more than tol * radius, at absolute time t.
+  struct Penetration {
+    int i, source;
+    double depth;
+  };
+  std::vector<Penetration> find_penetrations(double tol, double t, int maxreport) const;
+  int nsources() const { return static_cast<int>(sources_.size()); }
 
  private:
   struct Pair {
@@ -144,6 +185,8 @@ class EventEngine {
   const CoeffTable *coeffs_ = nullptr;
   EngineParams params_;
   std::vector<EventSource *> sources_;
+  std::vector<char> active_;    // per source: reachable in this drift
+  double bblo_[3], bbhi_[3];    // bounding box of the start positions of this drift
   double lo_[3] = {0, 0, 0}, hi_[3] = {1, 1, 1};
   bool periodic_[3] = {false, false, false};
 
@@ -168,8 +211,9 @@ class EventEngine {
   void predict_sphere(int i, double t, int skip_pair);
   void advance(int i, double t);
   void check_budget(int i, double t, StepStats &st);
+  void activate_sources(double t);
   void collide(const Event &e, double t0, StepStats &st);
-  void collide_source(const Event &e, StepStats &st);
+  void collide_source(const Event &e, double t0, StepStats &st);
   void lab_state(int i, double t, double *xl, double *vl) const;
 };
 

@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # LAMMPS-free kernel tests
-add_executable(test_kernels unit/test_collision.cpp unit/test_contact.cpp unit/test_engine.cpp)
+add_executable(test_kernels unit/test_collision.cpp unit/test_contact.cpp unit/test_engine.cpp
+  unit/test_wall.cpp)
 target_link_libraries(test_kernels PRIVATE hskernels GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

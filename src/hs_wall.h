@@ -1,0 +1,97 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// Hard walls as event sources of the collision engine (LAMMPS-free).
+//
+// A Wall is a set of surfaces (infinite planes, infinite cylinders) that share one rigid motion
+// (WallMotion) and one pair of restitution coefficients; each surface may also spin about its
+// normal (plane) or axis (cylinder), which moves its material points tangentially.
+//
+// Contact times are exact: the sphere's lab trajectory within a drift is ballistic,
+// x + v t + g t^2 / 2, and the wall's displacement is evaluated exactly. Where the gap is a
+// quadratic in time (a plane at rest or translating; a cylinder when g has no component
+// normal to its axis) it is solved in closed form, piece by piece between the kinks of the
+// motion (a translation that stops); otherwise (oscillation; a cylinder under transverse
+// gravity) a bounded conservative-advancement search (hs_root.h) finds the first root without
+// ever stepping over one.
+//
+// Guards: approach speeds below max(vmin, v_rest) are elastic, and no contact leaves a sphere
+// slower than v_rest relative to the wall, with v_rest = sqrt(2 a h) where a bounds the
+// acceleration pressing the sphere onto the wall (gravity plus the wall's own acceleration)
+// and h = rest * R. A sphere resting on a floor therefore hops at most about h high and
+// 2 v_rest / a apart in time instead of undergoing inelastic collapse (an infinite number of
+// ever smaller bounces). With no acceleration towards the wall, v_rest = 0.
+
+#ifndef HS_WALL_H
+#define HS_WALL_H
+
+#include "hs_event_engine.h"
+#include "hs_wall_motion.h"
+
+#include <vector>
+
+namespace HardSphere {
+
+struct WallSurface {
+  enum Kind { PLANE, CYLINDER };
+  Kind kind = PLANE;
+  double p[3] = {0.0, 0.0, 0.0};    // a point of the plane / of the cylinder axis
+  double n[3] = {0.0, 0.0, 1.0};    // plane: unit normal, spheres on the +n side; cylinder: axis
+  double radius = 0.0;              // cylinder radius
+  bool inside = true;               // cylinder: spheres inside (else outside)
+  double spin = 0.0;                // angular velocity about n through p (right-handed)
+};
+
+class Wall : public EventSource {
+ public:
+  std::vector<WallSurface> surfaces;
+  WallMotion motion;
+  double origin = 0.0;      // absolute time at which the motion starts
+  double en = 1.0, et = 1.0;
+  double rest = 1e-4;       // rest-height guard h / R
+  double tol = 1e-12;       // contact tolerance of the bounded search, in sphere radii
+  double behind_tol = 1e-9;    // a sphere more than this (in radii) behind a surface is reported
+  const std::vector<int> *mask = nullptr;    // only spheres with (mask[i] & groupbit) collide
+  int groupbit = -1;
+
+  // tallies: per surface, of the current step and in total (impulse = momentum given to the wall)
+  std::vector<double> hits_step, hits_total, impulse_step, impulse_total;
+  struct Violation {
+    int i, surface;
+    double depth, x[3];
+  };
+  std::vector<Violation> violations;    // spheres found behind a surface (first few)
+  long long nviolations = 0;
+
+  void init_tallies();
+  // Wall displacement and velocity at absolute time t.
+  void displacement(double t, double *d) const { motion.displacement(t - origin, d); }
+  void velocity(double t, double *u) const { motion.velocity(t - origin, u); }
+  // Signed distance of a sphere surface from surface s (negative: behind / inside the wall).
+  double gap(int s, const double *x, double radius, double t) const;
+
+  void begin_step(double t0, double dt) override;
+  void begin_drift(double t0, double T, const double *g) override;
+  bool reachable(const double *lo, const double *hi, double reach) override;
+  double predict(int i, double t, double tend, const double *x, const double *v, double radius,
+                 int &which) override;
+  SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
+                       double mass, double radius, const SourceContact &c) override;
+  double penetration(int i, const double *x, double radius, double t) override;
+
+ private:
+  double t0_ = 0.0, T_ = 0.0, g_[3] = {0.0, 0.0, 0.0};
+  std::vector<char> active_;
+  bool polynomial(const WallSurface &s) const;
+  double contact(const WallSurface &s, double t, double tend, const double *x, const double *v,
+                 double radius, bool &recheck) const;
+  void gap_rate(const WallSurface &s, double tau, double t, const double *x, const double *v,
+                double radius, double &f, double &fp) const;
+  void note_violation(int i, int s, double depth, const double *x);
+};
+
+}    // namespace HardSphere
+
+#endif

@@ -1,0 +1,352 @@
+// Wall kernels (hs_root, hs_wall_motion, hs_wall) against analytic and independent results.
+
+#include "hs_event_engine.h"
+#include "hs_root.h"
+#include "hs_vec3.h"
+#include "hs_wall.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace HardSphere;
+
+namespace {
+
+// A wall that records every contact it resolves: absolute time, sphere, normal speeds.
+class RecordingWall : public Wall {
+ public:
+  struct Hit {
+    double t;
+    int i;
+    double x[3], v_in[3], v_out[3];
+  };
+  std::vector<Hit> hits;
+  double t0 = 0.0;
+  void begin_drift(double start, double T, const double *g) override
+  {
+    t0 = start;
+    Wall::begin_drift(start, T, g);
+  }
+  SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
+                       double mass, double radius, const SourceContact &c) override
+  {
+    Hit h;
+    h.t = t0 + t;
+    h.i = i;
+    for (int k = 0; k < 3; k++) {
+      h.x[k] = x[k];
+      h.v_in[k] = v[k];
+    }
+    SourceResult r = Wall::resolve(i, t, which, x, v, w, mass, radius, c);
+    for (int k = 0; k < 3; k++) h.v_out[k] = v[k];
+    hits.push_back(h);
+    return r;
+  }
+};
+
+WallSurface plane(double pz, double nz)
+{
+  WallSurface s;
+  s.kind = WallSurface::PLANE;
+  s.p[2] = pz;
+  s.n[0] = s.n[1] = 0.0;
+  s.n[2] = nz;
+  return s;
+}
+
+void one_ball(EventEngine &e, double z, double R = 0.5)
+{
+  e.resize(1);
+  e.x = {0.0, 0.0, z};
+  e.v = {0.0, 0.0, 0.0};
+  e.w = {0.0, 0.0, 0.0};
+  e.radius[0] = R;
+  e.mass[0] = 1.0;
+  e.type[0] = 1;
+  const double lo[3] = {-10, -10, -10}, hi[3] = {10, 10, 10};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+}
+
+}    // namespace
+
+TEST(Root, QuadraticContactCases)
+{
+  // f = 1 - t^2 / 2 (falling from rest): contact at sqrt(2)
+  EXPECT_NEAR(quadratic_contact(1.0, 0.0, -1.0, 10.0), std::sqrt(2.0), 1e-15);
+  // closing linearly
+  EXPECT_DOUBLE_EQ(quadratic_contact(2.0, -4.0, 0.0, 10.0), 0.5);
+  // closed and closing: at once; closed and opening without acceleration: never
+  EXPECT_EQ(quadratic_contact(-1e-12, -1.0, 0.0, 10.0), 0.0);
+  EXPECT_LT(quadratic_contact(-1e-12, 1.0, 0.0, 10.0), 0.0);
+  // touching and opening under acceleration towards the wall: back after 2 f1 / |f2|
+  EXPECT_NEAR(quadratic_contact(0.0, 3.0, -2.0, 10.0), 3.0, 1e-15);
+  // decelerated before touching
+  EXPECT_LT(quadratic_contact(1.0, -1.0, 4.0, 10.0), 0.0);
+  // beyond the window
+  EXPECT_LT(quadratic_contact(1.0, 0.0, -1.0, 1.0), 0.0);
+  // tiny gap, fast approach: no cancellation
+  EXPECT_NEAR(quadratic_contact(1e-14, -1.0, -1.0, 1.0) / 1e-14, 1.0, 1e-12);
+}
+
+TEST(Root, BoundedSearchFindsFirstRootOfOscillatingGap)
+{
+  // f(t) = 2 - 0.3 t - sin(3 t): roots found by a fine scan plus bisection (independent)
+  auto f = [](double t) { return 2.0 - 0.3 * t - std::sin(3.0 * t); };
+  auto fd = [&](double t, double &v, double &d) {
+    v = f(t);
+    d = -0.3 - 3.0 * std::cos(3.0 * t);
+  };
+  double a = 0.0, ref = -1.0;
+  for (double t = 0.0; t < 20.0; t += 1e-4)
+    if (f(t) > 0.0 && f(t + 1e-4) <= 0.0) {
+      double lo = t, hi = t + 1e-4;
+      for (int k = 0; k < 100; k++) {
+        const double m = 0.5 * (lo + hi);
+        (f(m) > 0.0 ? lo : hi) = m;
+      }
+      ref = lo;
+      break;
+    }
+  ASSERT_GT(ref, 0.0);
+  RootSearch r = bounded_contact(fd, a, 20.0, 9.0, 1e-13);
+  EXPECT_FALSE(r.recheck);
+  EXPECT_NEAR(r.t, ref, 1e-12);
+  // a window that ends before the root: no contact
+  EXPECT_LT(bounded_contact(fd, 0.0, ref - 1e-3, 9.0, 1e-13).t, 0.0);
+  // an iteration budget too small gives a recheck time before the root
+  r = bounded_contact(fd, 0.0, 20.0, 9.0, 1e-13, 2);
+  EXPECT_TRUE(r.recheck);
+  EXPECT_LT(r.t, ref);
+}
+
+TEST(WallMotion, TranslationStopsAndOscillationIsExact)
+{
+  WallMotion m;
+  m.kind = WallMotion::TRANSLATE;
+  m.vel[0] = 2.0;
+  m.tstop = 1.5;
+  double d[3], u[3];
+  m.displacement(1.0, d);
+  EXPECT_DOUBLE_EQ(d[0], 2.0);
+  m.displacement(10.0, d);
+  EXPECT_DOUBLE_EQ(d[0], 3.0);
+  m.velocity(2.0, u);
+  EXPECT_EQ(u[0], 0.0);
+  EXPECT_DOUBLE_EQ(m.kink(1.0, 2.0), 1.5);
+  WallMotion o;
+  o.kind = WallMotion::OSCILLATE;
+  o.axis[2] = 1.0;
+  o.amplitude = 0.1;
+  o.omega = 5.0;
+  o.phase = 0.3;
+  o.displacement(0.7, d);
+  EXPECT_DOUBLE_EQ(d[2], 0.1 * std::sin(5.0 * 0.7 + 0.3));
+  o.velocity(0.7, u);
+  EXPECT_DOUBLE_EQ(u[2], 0.5 * std::cos(5.0 * 0.7 + 0.3));
+  const double n[3] = {0.0, 0.6, 0.8};
+  EXPECT_NEAR(o.accel_bound(n), 0.1 * 25.0 * 0.8, 1e-15);
+}
+
+// A ball dropped on a static floor: impact times and rebound speeds follow the closed form to
+// round-off; the flight times sum to sqrt(2 h0 / g) (1 + e) / (1 - e); the ball then stays on
+// the floor, below the rest-guard height, for 1e6 steps.
+TEST(WallBounce, StaticFloorClosedForm)
+{
+  const double g = 1.0, e = 0.8, R = 0.5, h0 = 1.0;
+  EventEngine eng;
+  one_ball(eng, R + h0, R);
+  RecordingWall wall;
+  wall.surfaces = {plane(0.0, 1.0)};
+  wall.en = e;
+  eng.add_source(&wall);
+  const double gv[3] = {0.0, 0.0, -g};
+  const double dt = 0.37;
+  double t = 0.0;
+  int step = 0;
+  while (wall.hits.size() < 60 && step < 100000) {
+    eng.step(dt, gv, t);
+    t += dt;
+    step++;
+  }
+  ASSERT_GE(wall.hits.size(), 40u);
+  const double u1 = std::sqrt(2.0 * g * h0);
+  const double vrest = std::sqrt(2.0 * g * wall.rest * R);
+  double tk = std::sqrt(2.0 * h0 / g), uk = u1;
+  int k = 0;
+  for (; k < static_cast<int>(wall.hits.size()) && e * uk >= vrest; k++) {
+    const auto &h = wall.hits[k];
+    EXPECT_NEAR(h.t, tk, 2e-14 * (k + 1) * tk) << "impact " << k;
+    EXPECT_NEAR(-h.v_in[2], uk, 1e-13 * (k + 1)) << "impact " << k;
+    EXPECT_NEAR(h.v_out[2], e * uk, 1e-13 * (k + 1)) << "impact " << k;
+    // rebound height e^(2k) h0
+    EXPECT_NEAR(h.v_out[2] * h.v_out[2] / (2.0 * g), std::pow(e, 2.0 * (k + 1)) * h0,
+                1e-12 * (k + 1));
+    tk += 2.0 * e * uk / g;
+    uk *= e;
+  }
+  EXPECT_GT(k, 15);
+  // the rest of the bounces is shorter than the remaining geometric tail
+  const double total = std::sqrt(2.0 * h0 / g) * (1.0 + e) / (1.0 - e);
+  EXPECT_NEAR(wall.hits[k].t, total, 2.0 * uk / g / (1.0 - e) + 1e-12);
+  // resting: hops of at most the guard height h = rest R for 1e6 steps
+  double zmax = 0.0, zmin = 1e300;
+  wall.hits.clear();
+  for (int s = 0; s < 1000000; s++) {
+    eng.step(0.05, gv, t);
+    t += 0.05;
+    zmax = std::max(zmax, eng.x[2] - R);
+    zmin = std::min(zmin, eng.x[2] - R);
+  }
+  EXPECT_GE(zmin, -1e-12);
+  EXPECT_LE(zmax, wall.rest * R * (1.0 + 1e-9));
+  // hops every 2 v_rest / g
+  EXPECT_NEAR(static_cast<double>(wall.hits.size()), 0.05e6 / (2.0 * vrest / g), 2.0);
+}
+
+TEST(WallBounce, ElasticBouncingConservesEnergy)
+{
+  const double g = 1.0, R = 0.5, h0 = 1.0;
+  EventEngine eng;
+  one_ball(eng, R + h0, R);
+  Wall wall;
+  wall.surfaces = {plane(0.0, 1.0)};
+  eng.add_source(&wall);
+  const double gv[3] = {0.0, 0.0, -g};
+  double t = 0.0;
+  const double period = 2.0 * std::sqrt(2.0 * h0 / g);
+  const double dt = 37.3 * period;
+  int64_t bounces = 0;
+  while (bounces < 1000000) {
+    bounces += eng.step(dt, gv, t).source_events;
+    t += dt;
+  }
+  const double E = 0.5 * dot3(&eng.v[0], &eng.v[0]) + g * (eng.x[2] - R);
+  // round-off accumulates over the ~1.5e7 sub-drifts of this run: about 1e-16 each
+  EXPECT_NEAR(E / (g * h0), 1.0, 2e-9);
+  EXPECT_NEAR(static_cast<double>(bounces), std::floor(t / period + 0.5), 1.0);
+}
+
+// A sliding, spinning ball against a rough floor that itself slides: the tangential impulse
+// uses the contact-point velocity relative to the moving surface.
+TEST(WallBounce, RoughMovingFloorClosedForm)
+{
+  const double R = 0.5, en = 0.7, et = -0.4, U = 0.3;
+  const double vx = 1.3, vz = -2.0, wy = 4.0;
+  EventEngine eng;
+  one_ball(eng, R + 0.2, R);
+  eng.v = {vx, 0.0, vz};
+  eng.w = {0.0, wy, 0.0};
+  EngineParams p;
+  p.spin = true;
+  eng.set_params(p);
+  Wall wall;
+  wall.surfaces = {plane(0.0, 1.0)};
+  wall.motion.kind = WallMotion::TRANSLATE;
+  wall.motion.vel[0] = U;    // moving in its own plane: the gap does not change
+  wall.en = en;
+  wall.et = et;
+  eng.add_source(&wall);
+  eng.step(0.2, nullptr, 0.0);
+  // closed form: u_x = vx - U - R wy is multiplied by e_t, with I = 2/5 m R^2
+  const double ux = vx - U - R * wy;
+  EXPECT_NEAR(eng.v[0], vx - (2.0 / 7.0) * (1.0 - et) * ux, 1e-14);
+  EXPECT_NEAR(eng.w[1], wy + (5.0 / (7.0 * R)) * (1.0 - et) * ux, 1e-14);
+  EXPECT_NEAR(eng.v[2], -en * vz, 1e-14);
+  EXPECT_NEAR(eng.v[0] - U - R * eng.w[1], et * ux, 1e-14);
+  // momentum given to the wall
+  EXPECT_NEAR(wall.impulse_total[2], (1.0 + en) * vz, 1e-14);
+}
+
+// A ball on a sinusoidally vibrated plate against the bouncing-ball map computed here with its
+// own root finding (scan and bisection on the exact gap).
+TEST(WallVibrated, BouncingBallMap)
+{
+  const double g = 1.0, R = 0.5, e = 0.6, w = 2.0 * M_PI, A = 3.0 * g / (w * w);    // Gamma 3
+  const double phase = 0.4;
+  EventEngine eng;
+  one_ball(eng, R + 0.3, R);
+  RecordingWall wall;
+  wall.surfaces = {plane(0.0, 1.0)};
+  wall.motion.kind = WallMotion::OSCILLATE;
+  wall.motion.axis[2] = 1.0;
+  wall.motion.amplitude = A;
+  wall.motion.omega = w;
+  wall.motion.phase = phase;
+  wall.en = e;
+  wall.rest = 0.0;
+  eng.add_source(&wall);
+  const double gv[3] = {0.0, 0.0, -g};
+  double t = 0.0;
+  const double dt = 0.0137;
+  while (wall.hits.size() < 12 && t < 200.0) {
+    eng.step(dt, gv, t);
+    t += dt;
+  }
+  ASSERT_EQ(wall.hits.size(), 12u);
+  // the map
+  auto zp = [&](double s) { return A * std::sin(w * s + phase); };
+  auto vp = [&](double s) { return A * w * std::cos(w * s + phase); };
+  double tb = 0.0, zb = R + 0.3, vb = 0.0;
+  for (int k = 0; k < 12; k++) {
+    auto gapf = [&](double s) {
+      const double h = s - tb;
+      return zb + vb * h - 0.5 * g * h * h - R - zp(s);
+    };
+    const double hstep = 1e-4;
+    double s = tb + 1e-9;
+    while (!(gapf(s) > 0.0 && gapf(s + hstep) <= 0.0)) s += hstep;
+    double lo = s, hi = s + hstep;
+    for (int it = 0; it < 200; it++) {
+      const double m = 0.5 * (lo + hi);
+      (gapf(m) > 0.0 ? lo : hi) = m;
+    }
+    const double ti = 0.5 * (lo + hi);
+    const double vin = vb - g * (ti - tb);
+    const double vout = vp(ti) - e * (vin - vp(ti));
+    const auto &h = wall.hits[k];
+    EXPECT_NEAR(h.t, ti, 1e-9 * (1 << k)) << "impact " << k;
+    EXPECT_NEAR(h.v_in[2], vin, 1e-8 * (1 << k)) << "impact " << k;
+    EXPECT_NEAR(h.v_out[2], vout, 1e-8 * (1 << k)) << "impact " << k;
+    tb = ti;
+    zb = R + zp(ti);
+    vb = vout;
+  }
+}
+
+// A completely inelastic ball on a vibrated plate lifts off only when A w^2 / g > 1.
+TEST(WallVibrated, InelasticBallLiftsOffAboveGammaOne)
+{
+  auto max_height = [](double Gamma) {
+    const double g = 1.0, R = 0.5, w = 2.0 * M_PI, A = Gamma * g / (w * w);
+    EventEngine eng;
+    one_ball(eng, R + 1e-3, R);
+    Wall wall;
+    wall.surfaces = {plane(0.0, 1.0)};
+    wall.motion.kind = WallMotion::OSCILLATE;
+    wall.motion.axis[2] = 1.0;
+    wall.motion.amplitude = A;
+    wall.motion.omega = w;
+    wall.en = 0.0;
+    wall.rest = 1e-9;
+    eng.add_source(&wall);
+    const double gv[3] = {0.0, 0.0, -g};
+    double t = 0.0, hmax = 0.0;
+    const double dt = 1e-3;
+    for (int s = 0; s < 10000; s++) {
+      eng.step(dt, gv, t);
+      t += dt;
+      double d[3];
+      wall.displacement(t, d);
+      if (t > 2.0) hmax = std::max(hmax, eng.x[2] - R - d[2]);
+    }
+    return hmax / A;
+  };
+  EXPECT_LT(max_height(0.98), 1e-5);
+  EXPECT_LT(max_height(0.9), 1e-5);
+  EXPECT_GT(max_height(1.05), 1e-3);
+  EXPECT_GT(max_height(1.5), 1e-1);
+}
