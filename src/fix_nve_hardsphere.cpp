@@ -33,7 +33,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int NPACK = 14;    // tag type x3 v3 w3 radius rmass lastcoll
+static constexpr int NPACK = 15;    // tag type x3 v3 w3 radius rmass lastcoll mask
 static constexpr int NWARN_MAX = 10;
 static constexpr double NEVER = -1e300;
 
@@ -226,6 +226,7 @@ void FixNVEHardsphere::gather()
     b[11] = radius[i];
     b[12] = rmass[i];
     b[13] = lastcoll[i];
+    b[14] = mask[i];
   }
   const int nprocs = comm->nprocs;
   counts.resize(nprocs);
@@ -263,6 +264,7 @@ void FixNVEHardsphere::gather()
     engine->radius[s] = b[11];
     engine->mass[s] = b[12];
     engine->last_collision[s] = b[13];
+    engine->mask[s] = static_cast<int>(b[14]);
     engine->owned[s] = (k >= mystart && k < myend) ? 1 : 0;
     if (k >= mystart && k < myend) slot_of[k - mystart] = s;
   }
@@ -300,6 +302,21 @@ void FixNVEHardsphere::check_overlaps()
 {
   if (overlap_mode == OVERLAP_IGNORE) return;
   gather();
+  // spheres behind or inside walls
+  auto pen = engine->find_penetrations(1e-9, current_time(), 5);
+  if (!pen.empty()) {
+    std::string msg =
+        fmt::format("Fix nve/hardsphere found spheres behind walls at step {}:", update->ntimestep);
+    for (const auto &p : pen) {
+      const double *b = &recvbuf[(size_t) NPACK * order[p.i]];
+      msg += fmt::format(" atom {} ({:.8g} {:.8g} {:.8g}) is behind fix {} by {:.3g};",
+                         (tagint) b[0], b[2], b[3], b[4], source_names[p.source], p.depth);
+    }
+    if (pen.size() >= 5) msg += " (first 5 shown)";
+    msg += " Move the atoms or the walls, or use 'overlap warn' or 'overlap ignore'";
+    if (overlap_mode == OVERLAP_ERROR) error->all(FLERR, msg);
+    if (comm->me == 0) error->warning(FLERR, msg);
+  }
   auto ov = engine->find_overlaps(1e-10, 5);
   if (ov.empty()) return;
   std::string msg =
@@ -353,7 +370,8 @@ void FixNVEHardsphere::initial_integrate(int vflag)
 
   // drift with collisions
   gather();
-  HardSphere::StepStats st = engine->step(dtv, gdrift, current_time());
+  // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
+  HardSphere::StepStats st = engine->step(dtv, gdrift, current_time() - dtv);
   if (st.aborted) {
     const int s = st.max_events_index;
     error->all(FLERR,
@@ -416,14 +434,34 @@ double FixNVEHardsphere::compute_vector(int n)
   return (n >= 0 && n < 10) ? values[n] : 0.0;
 }
 
-void FixNVEHardsphere::add_source(HardSphere::EventSource *s)
+void FixNVEHardsphere::add_source(HardSphere::EventSource *s, const std::string &name)
 {
+  remove_source(s);
   engine->add_source(s);
+  sources.push_back(s);
+  source_names.push_back(name);
 }
 
 void FixNVEHardsphere::remove_source(HardSphere::EventSource *s)
 {
   engine->remove_source(s);
+  for (size_t k = 0; k < sources.size(); k++)
+    if (sources[k] == s) {
+      sources.erase(sources.begin() + k);
+      source_names.erase(source_names.begin() + k);
+      k--;
+    }
+}
+
+const std::vector<int> &FixNVEHardsphere::engine_mask() const
+{
+  return engine->mask;
+}
+
+tagint FixNVEHardsphere::tag_of(int s) const
+{
+  if (s < 0 || s >= static_cast<int>(order.size())) return -1;
+  return static_cast<tagint>(recvbuf[(size_t) NPACK * order[s]]);
 }
 
 /* ----------------------------------------------------------------------

@@ -14,6 +14,9 @@ FixStyle(nve/hardsphere,FixNVEHardsphere);
 
 #include "fix.h"
 
+#include <string>
+#include <vector>
+
 namespace HardSphere {
 class EventEngine;
 class EventSource;
@@ -48,8 +51,12 @@ class FixNVEHardsphere : public Fix {
   double memory_usage() override;
 
   // for wall fixes: register an event source for the next drifts
-  void add_source(HardSphere::EventSource *);
+  void add_source(HardSphere::EventSource *, const std::string &name);
   void remove_source(HardSphere::EventSource *);
+  // group bits of the spheres in the engine's order (for sources that act on a group)
+  const std::vector<int> &engine_mask() const;
+  // atom ID of the sphere at engine index s in the last drift
+  tagint tag_of(int s) const;
   // the drift acceleration (zero in linear drift mode) and the absolute time of this step
   const double *drift_gravity() const { return gdrift; }
 
@@ -67,6 +74,8 @@ class FixNVEHardsphere : public Fix {
   double *lastcoll;    // per-atom absolute time of the last collision (TC model)
 
   class PairHardsphere *pair;
+  std::vector<HardSphere::EventSource *> sources;
+  std::vector<std::string> source_names;
   HardSphere::EventEngine *engine;
 
   // statistics: this step and totals

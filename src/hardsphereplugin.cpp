@@ -9,6 +9,7 @@
 #include "version.h"
 
 #include "fix_nve_hardsphere.h"
+#include "fix_wall_hardsphere.h"
 #include "pair_hardsphere.h"
 
 using namespace LAMMPS_NS;
@@ -21,6 +22,11 @@ static Pair *pair_hardsphere_creator(LAMMPS *lmp)
 static Fix *fix_nve_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixNVEHardsphere(lmp, argc, argv);
+}
+
+static Fix *fix_wall_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixWallHardsphere(lmp, argc, argv);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -42,5 +48,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "nve/hardsphere";
   plugin.info = "hard-sphere event-driven integrator (HARDSPHERE)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_nve_hardsphere_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "wall/hardsphere";
+  plugin.info = "hard walls for fix nve/hardsphere: planes, boxes, cylinders (HARDSPHERE)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_wall_hardsphere_creator;
   (*register_plugin)(&plugin, lmp);
 }

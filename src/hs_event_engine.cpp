@@ -445,7 +445,7 @@ void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
 }
 
 std::vector<EventEngine::Penetration> EventEngine::find_penetrations(double tol, double t,
-                                                                   int maxreport) const
+                                                                     int maxreport) const
 {
   std::vector<Penetration> out;
   for (int s = 0; s < static_cast<int>(sources_.size()); s++)

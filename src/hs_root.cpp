@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace HardSphere {
 
@@ -40,8 +41,12 @@ RootSearch bounded_contact(const std::function<void(double, double &, double &)>
     r.t = a;
     return r;
   }
-  // smallest step: keeps a search that starts exactly at a touching, resting state moving
-  const double smin = 1e-14 * std::max(b - a, 0.0) + 1e-300;
+  // smallest step: keeps a search that starts exactly at a touching, resting state moving;
+  // never below a few units in the last place of t, so that t always advances
+  const double smin = std::max(1e-14 * std::max(b - a, 0.0),
+                               8.0 * std::numeric_limits<double>::epsilon() *
+                                   std::max(std::fabs(a), std::fabs(b))) +
+      1e-300;
   for (int it = 0; it < maxit; it++) {
     r.iterations = it + 1;
     if (t > a && f <= tol && fp < 0.0) {

@@ -20,8 +20,8 @@ namespace HardSphere {
 double quadratic_contact(double f0, double f1, double f2, double tmax);
 
 struct RootSearch {
-  double t = -1.0;       // contact time, or -1 when there is none in the interval
-  bool recheck = false;  // the iteration budget ran out: no contact before t, search again there
+  double t = -1.0;         // contact time, or -1 when there is none in the interval
+  bool recheck = false;    // the iteration budget ran out: no contact before t, search again there
   int iterations = 0;
 };
 

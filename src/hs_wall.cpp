@@ -153,8 +153,8 @@ void Wall::gap_rate(const WallSurface &s, double tau, double t, const double *x,
   }
 }
 
-double Wall::contact(const WallSurface &s, double t, double tend, const double *x,
-                     const double *v, double radius, bool &recheck) const
+double Wall::contact(const WallSurface &s, double t, double tend, const double *x, const double *v,
+                     double radius, bool &recheck) const
 {
   recheck = false;
   const bool poly = polynomial(s);
@@ -174,7 +174,8 @@ double Wall::contact(const WallSurface &s, double t, double tend, const double *
         motion.velocity(t0_ + start - origin, ud);
         for (int c = 0; c < 3; c++) u[c] = v[c] + g_[c] * (start - t) - ud[c];
         perp(u, s.n, up);
-        f2 = (s.inside ? -1.0 : 1.0) * dot3(up, up) / (s.inside ? s.radius - radius : s.radius + radius);
+        f2 = (s.inside ? -1.0 : 1.0) * dot3(up, up) /
+            (s.inside ? s.radius - radius : s.radius + radius);
       }
       const double tc = quadratic_contact(f0, f1, f2, end - start);
       if (tc >= 0.0) return start + tc;
@@ -204,7 +205,9 @@ double Wall::contact(const WallSurface &s, double t, double tend, const double *
         const double rho = s.inside ? s.radius - radius : s.radius + radius;
         M = (V * V + Y * acc) / rho;
       }
-      auto fd = [&](double tau, double &f, double &fp) { gap_rate(s, tau, t, x, v, radius, f, fp); };
+      auto fd = [&](double tau, double &f, double &fp) {
+        gap_rate(s, tau, t, x, v, radius, f, fp);
+      };
       const RootSearch r = bounded_contact(fd, start, end, M, tol * radius);
       if (r.t >= 0.0) {
         recheck = r.recheck;
@@ -228,8 +231,8 @@ void Wall::note_violation(int i, int s, double depth, const double *x)
     violations.push_back({i, s, depth, {x[0], x[1], x[2]}});
 }
 
-double Wall::predict(int i, double t, double tend, const double *x, const double *v,
-                     double radius, int &which)
+double Wall::predict(int i, double t, double tend, const double *x, const double *v, double radius,
+                     int &which)
 {
   if (mask && !((*mask)[i] & groupbit)) return -1.0;
   double best = -1.0;
@@ -272,18 +275,47 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
   double vwall[3] = {ud[0], ud[1], ud[2]};
   if (s.spin != 0.0) {
     // material velocity of the spinning surface at the contact point q = x + R nc
-    const double q[3] = {x[0] + radius * nc[0] - d[0] - s.p[0], x[1] + radius * nc[1] - d[1] - s.p[1],
+    const double q[3] = {x[0] + radius * nc[0] - d[0] - s.p[0],
+                         x[1] + radius * nc[1] - d[1] - s.p[1],
                          x[2] + radius * nc[2] - d[2] - s.p[2]};
     double wq[3];
     cross3(s.n, q, wq);
     axpy3(s.spin, wq, vwall);
   }
-  const double un = (v[0] - vwall[0]) * nc[0] + (v[1] - vwall[1]) * nc[1] + (v[2] - vwall[2]) * nc[2];
-  if (un <= 0.0) return out;    // not approaching (only round-off can bring it here)
+  const double u[3] = {v[0] - vwall[0], v[1] - vwall[1], v[2] - vwall[2]};
+  const double un = dot3(u, nc);
 
   // rest guard: the acceleration that can press the sphere onto the wall
-  const double press = std::max(0.0, dot3(g_, nc)) + motion.accel_bound(nc);
+  double press = std::max(0.0, dot3(g_, nc)) + motion.accel_bound(nc);
+  if (s.kind == WallSurface::CYLINDER && s.inside) {
+    // sliding along the inside of a cylinder presses a sphere onto it: v_t^2 / (Rc - R)
+    double up[3];
+    perp(u, s.n, up);
+    const double un_p = dot3(up, nc);
+    press += (dot3(up, up) - un_p * un_p) / (s.radius - radius);
+  }
   const double vrest = std::sqrt(2.0 * press * rest * radius);
+  // no contact leaves the sphere separating slower than this (which also guarantees that a
+  // grazing contact, whose normal speed round-off may show as zero, is not found again at once)
+  const double vsep = std::max(vrest, 1e-10 * std::sqrt(dot3(u, u)));
+
+  if (un <= 0.0) {
+    // grazing: the gap closed while the normal speed is zero to round-off
+    const double push = vsep + un;
+    if (push > 0.0) {
+      const double k0 = dot3(v, v);
+      axpy3(-push, nc, v);
+      out.dissipated = 0.5 * mass * (k0 - dot3(v, v));
+      hits_step[which] += 1.0;
+      hits_total[which] += 1.0;
+      for (int k = 0; k < 3; k++) {
+        impulse_step[3 * which + k] += mass * push * nc[k];
+        impulse_total[3 * which + k] += mass * push * nc[k];
+      }
+    }
+    return out;
+  }
+
   double e_n = en, e_t = et;
   if (c.capped) {
     e_n = e_t = 1.0;
@@ -295,12 +327,12 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
     } else if (c.tc_recent) {
       e_n = 1.0;
       out.guard = 2;
-    } else if (e_n * un < vrest) {
-      e_n = vrest / un;
     }
   }
+  if (e_n * un < vsep) e_n = std::min(1.0, vsep / un);
   const bool spin = c.spin && e_t != 1.0;
-  const CollisionResult res = collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin);
+  const CollisionResult res =
+      collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin);
   out.dissipated = res.dissipated;
   hits_step[which] += 1.0;
   hits_total[which] += 1.0;

@@ -48,10 +48,10 @@ class Wall : public EventSource {
  public:
   std::vector<WallSurface> surfaces;
   WallMotion motion;
-  double origin = 0.0;      // absolute time at which the motion starts
+  double origin = 0.0;    // absolute time at which the motion starts
   double en = 1.0, et = 1.0;
-  double rest = 1e-4;       // rest-height guard h / R
-  double tol = 1e-12;       // contact tolerance of the bounded search, in sphere radii
+  double rest = 1e-4;          // rest-height guard h / R
+  double tol = 1e-12;          // contact tolerance of the bounded search, in sphere radii
   double behind_tol = 1e-9;    // a sphere more than this (in radii) behind a surface is reported
   const std::vector<int> *mask = nullptr;    // only spheres with (mask[i] & groupbit) collide
   int groupbit = -1;

@@ -17,10 +17,10 @@ namespace HardSphere {
 struct WallMotion {
   enum Kind { STATIC, TRANSLATE, OSCILLATE };
   Kind kind = STATIC;
-  double vel[3] = {0.0, 0.0, 0.0};                          // TRANSLATE
+  double vel[3] = {0.0, 0.0, 0.0};                           // TRANSLATE
   double tstop = std::numeric_limits<double>::infinity();    // TRANSLATE: stops at this t
-  double axis[3] = {0.0, 0.0, 0.0};                         // OSCILLATE: unit vector e
-  double amplitude = 0.0, omega = 0.0, phase = 0.0;         // OSCILLATE
+  double axis[3] = {0.0, 0.0, 0.0};                          // OSCILLATE: unit vector e
+  double amplitude = 0.0, omega = 0.0, phase = 0.0;          // OSCILLATE
 
   void displacement(double t, double *d) const;
   void velocity(double t, double *u) const;

@@ -95,7 +95,9 @@ TEST(Root, QuadraticContactCases)
 TEST(Root, BoundedSearchFindsFirstRootOfOscillatingGap)
 {
   // f(t) = 2 - 0.3 t - sin(3 t): roots found by a fine scan plus bisection (independent)
-  auto f = [](double t) { return 2.0 - 0.3 * t - std::sin(3.0 * t); };
+  auto f = [](double t) {
+    return 2.0 - 0.3 * t - std::sin(3.0 * t);
+  };
   auto fd = [&](double t, double &v, double &d) {
     v = f(t);
     d = -0.3 - 3.0 * std::cos(3.0 * t);
@@ -288,8 +290,12 @@ TEST(WallVibrated, BouncingBallMap)
   }
   ASSERT_EQ(wall.hits.size(), 12u);
   // the map
-  auto zp = [&](double s) { return A * std::sin(w * s + phase); };
-  auto vp = [&](double s) { return A * w * std::cos(w * s + phase); };
+  auto zp = [&](double s) {
+    return A * std::sin(w * s + phase);
+  };
+  auto vp = [&](double s) {
+    return A * w * std::cos(w * s + phase);
+  };
   double tb = 0.0, zb = R + 0.3, vb = 0.0;
   for (int k = 0; k < 12; k++) {
     auto gapf = [&](double s) {

@@ -1,0 +1,407 @@
+/* ----------------------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// fix wall/hardsphere: hard walls (planes, boxes, cylinders) that stand still, translate or
+// oscillate, as event sources in the collision loop of fix nve/hardsphere. The geometry,
+// motion, contact times and impulses live in the LAMMPS-free kernel hs_wall.*.
+
+#include "fix_wall_hardsphere.h"
+
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_nve_hardsphere.h"
+#include "force.h"
+#include "modify.h"
+#include "update.h"
+
+#include "hs_wall.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static constexpr int NWARN_MAX = 10;
+static constexpr int NCOLS = 8;    // per-surface output columns
+
+/* ---------------------------------------------------------------------- */
+
+FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), wall(new HardSphere::Wall), nwarn(0)
+{
+  using HardSphere::WallMotion;
+  using HardSphere::WallSurface;
+  const std::string cmd = "fix wall/hardsphere";
+  if (narg < 6) utils::missing_cmd_args(FLERR, cmd, error);
+
+  wall->en = utils::numeric(FLERR, arg[3], false, lmp);
+  wall->et = utils::numeric(FLERR, arg[4], false, lmp);
+  if (wall->en < 0.0 || wall->en > 1.0)
+    error->all(FLERR, 3, "Fix wall/hardsphere e_n = {} must be between 0 and 1", wall->en);
+  if (wall->et < -1.0 || wall->et > 1.0)
+    error->all(FLERR, 4, "Fix wall/hardsphere e_t = {} must be between -1 and 1", wall->et);
+
+  // the primitive
+  int iarg = 5;
+  const std::string prim = arg[iarg];
+  if (prim == "plane") {
+    if (iarg + 7 > narg) utils::missing_cmd_args(FLERR, cmd + " plane", error);
+    WallSurface s;
+    s.kind = WallSurface::PLANE;
+    double len = 0.0;
+    for (int d = 0; d < 3; d++) {
+      s.p[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+      s.n[d] = utils::numeric(FLERR, arg[iarg + 4 + d], false, lmp);
+      len += s.n[d] * s.n[d];
+    }
+    if (len == 0.0)
+      error->all(FLERR, iarg + 4, "Fix wall/hardsphere plane normal must not be zero");
+    for (double &c : s.n) c /= std::sqrt(len);
+    wall->surfaces.push_back(s);
+    iarg += 7;
+  } else if (prim == "box") {
+    if (iarg + 7 > narg) utils::missing_cmd_args(FLERR, cmd + " box", error);
+    double lo[3], hi[3];
+    bool has_lo[3], has_hi[3];
+    for (int d = 0; d < 3; d++) {
+      has_lo[d] = strcmp(arg[iarg + 1 + 2 * d], "NULL") != 0;
+      has_hi[d] = strcmp(arg[iarg + 2 + 2 * d], "NULL") != 0;
+      if (has_lo[d]) lo[d] = utils::numeric(FLERR, arg[iarg + 1 + 2 * d], false, lmp);
+      if (has_hi[d]) hi[d] = utils::numeric(FLERR, arg[iarg + 2 + 2 * d], false, lmp);
+      if (has_lo[d] && has_hi[d] && lo[d] >= hi[d])
+        error->all(FLERR, iarg + 1 + 2 * d,
+                   "Fix wall/hardsphere box: {}lo = {} must be less than {}hi = {}", "xyz"[d],
+                   lo[d], "xyz"[d], hi[d]);
+      for (int side = 0; side < 2; side++) {
+        if (!(side ? has_hi[d] : has_lo[d])) continue;
+        WallSurface s;
+        s.kind = WallSurface::PLANE;
+        s.n[0] = s.n[1] = s.n[2] = 0.0;
+        s.n[d] = side ? -1.0 : 1.0;
+        s.p[d] = side ? hi[d] : lo[d];
+        wall->surfaces.push_back(s);
+      }
+    }
+    if (wall->surfaces.empty())
+      error->all(FLERR, iarg, "Fix wall/hardsphere box needs at least one face that is not NULL");
+    iarg += 7;
+  } else if (prim == "cylinder") {
+    if (iarg + 6 > narg) utils::missing_cmd_args(FLERR, cmd + " cylinder", error);
+    WallSurface s;
+    s.kind = WallSurface::CYLINDER;
+    const std::string dim = arg[iarg + 1];
+    int ax = -1;
+    if (dim == "x") ax = 0;
+    if (dim == "y") ax = 1;
+    if (dim == "z") ax = 2;
+    if (ax < 0)
+      error->all(FLERR, iarg + 1, "Fix wall/hardsphere cylinder axis {} must be x, y or z", dim);
+    s.n[0] = s.n[1] = s.n[2] = 0.0;
+    s.n[ax] = 1.0;
+    const double c1 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+    const double c2 = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+    s.p[ax] = 0.0;
+    s.p[(ax + 1) % 3] = ax == 1 ? c2 : c1;
+    s.p[(ax + 2) % 3] = ax == 1 ? c1 : c2;
+    s.radius = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+    if (s.radius <= 0.0)
+      error->all(FLERR, iarg + 4, "Fix wall/hardsphere cylinder radius {} must be > 0", s.radius);
+    const std::string side = arg[iarg + 5];
+    if (side == "inside")
+      s.inside = true;
+    else if (side == "outside")
+      s.inside = false;
+    else
+      error->all(FLERR, iarg + 5, "Fix wall/hardsphere cylinder side {} must be inside or outside",
+                 side);
+    wall->surfaces.push_back(s);
+    iarg += 6;
+  } else {
+    error->all(FLERR, iarg, "Unknown fix wall/hardsphere primitive {}: use plane, box or cylinder",
+               prim);
+  }
+
+  // motion and options
+  bool translate = false, oscillate = false, has_stop = false, has_start = false;
+  double stop_value = 0.0, rotate = 0.0, start = 0.0;
+  bool stop_is_time = true;
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (kw == "translate") {
+      if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, cmd + " translate", error);
+      for (int d = 0; d < 3; d++)
+        wall->motion.vel[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+      translate = true;
+      iarg += 4;
+    } else if (kw == "stop") {
+      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, cmd + " stop", error);
+      const std::string what = arg[iarg + 1];
+      if (what == "time")
+        stop_is_time = true;
+      else if (what == "distance")
+        stop_is_time = false;
+      else
+        error->all(FLERR, iarg + 1, "Fix wall/hardsphere stop {} must be time or distance", what);
+      stop_value = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (stop_value < 0.0)
+        error->all(FLERR, iarg + 2, "Fix wall/hardsphere stop {} = {} must be >= 0", what,
+                   stop_value);
+      has_stop = true;
+      iarg += 3;
+    } else if (kw == "oscillate") {
+      if (iarg + 6 > narg) utils::missing_cmd_args(FLERR, cmd + " oscillate", error);
+      double len = 0.0;
+      for (int d = 0; d < 3; d++) {
+        wall->motion.axis[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+        len += wall->motion.axis[d] * wall->motion.axis[d];
+      }
+      if (len == 0.0)
+        error->all(FLERR, iarg + 1, "Fix wall/hardsphere oscillate direction must not be zero");
+      for (double &c : wall->motion.axis) c /= std::sqrt(len);
+      wall->motion.amplitude = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+      const double period = utils::numeric(FLERR, arg[iarg + 5], false, lmp);
+      if (period <= 0.0)
+        error->all(FLERR, iarg + 5, "Fix wall/hardsphere oscillate period {} must be > 0", period);
+      wall->motion.omega = 2.0 * M_PI / period;
+      oscillate = true;
+      iarg += 6;
+    } else if (kw == "phase") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " phase", error);
+      wall->motion.phase = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (kw == "rotate") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " rotate", error);
+      rotate = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (kw == "start") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " start", error);
+      start = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      has_start = true;
+      iarg += 2;
+    } else if (kw == "rest") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " rest", error);
+      wall->rest = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (wall->rest < 0.0 || wall->rest > 0.1)
+        error->all(FLERR, iarg + 1, "Fix wall/hardsphere rest = {} must be between 0 and 0.1",
+                   wall->rest);
+      iarg += 2;
+    } else {
+      error->all(FLERR, iarg, "Unknown fix wall/hardsphere keyword: {}", kw);
+    }
+  }
+  if (translate && oscillate)
+    error->all(FLERR,
+               "Fix wall/hardsphere: translate and oscillate conflict: use one motion "
+               "per fix (several fixes may share a start time)");
+  if (has_stop && !translate) error->all(FLERR, "Fix wall/hardsphere stop requires translate");
+  if (wall->motion.phase != 0.0 && !oscillate)
+    error->all(FLERR, "Fix wall/hardsphere phase requires oscillate");
+  if (rotate != 0.0 && prim == "box")
+    error->all(FLERR, "Fix wall/hardsphere rotate applies to a plane or a cylinder, not a box");
+  if (translate) {
+    wall->motion.kind = WallMotion::TRANSLATE;
+    if (has_stop) {
+      if (stop_is_time)
+        wall->motion.tstop = stop_value;
+      else {
+        const double speed = wall->motion.speed_bound();
+        if (speed == 0.0)
+          error->all(FLERR, "Fix wall/hardsphere stop distance needs a non-zero velocity");
+        wall->motion.tstop = stop_value / speed;
+      }
+    }
+  } else if (oscillate)
+    wall->motion.kind = WallMotion::OSCILLATE;
+  for (auto &s : wall->surfaces) s.spin = rotate;
+  wall->origin = has_start ? start : current_time();
+  wall->init_tallies();
+  wall->groupbit = groupbit;
+
+  vector_flag = 1;
+  size_vector = 14;
+  array_flag = 1;
+  size_array_rows = static_cast<int>(wall->surfaces.size());
+  size_array_cols = NCOLS;
+  global_freq = 1;
+  extvector = 0;
+  extarray = 0;
+  restart_global = 1;
+}
+
+FixWallHardsphere::~FixWallHardsphere()
+{
+  if (copymode) return;
+  detach();
+  delete wall;
+}
+
+int FixWallHardsphere::setmask()
+{
+  return POST_INTEGRATE;
+}
+
+double FixWallHardsphere::current_time() const
+{
+  return update->atime + (update->ntimestep - update->atimestep) * update->dt;
+}
+
+void FixWallHardsphere::detach()
+{
+  for (const auto &fid : attached) {
+    auto *f = dynamic_cast<FixNVEHardsphere *>(modify->get_fix_by_id(fid));
+    if (f) f->remove_source(wall);
+  }
+  attached.clear();
+}
+
+void FixWallHardsphere::init()
+{
+  // geometry against the box: walls must not cut across periodic directions
+  const int dim = domain->dimension;
+  for (size_t k = 0; k < wall->surfaces.size(); k++) {
+    const auto &s = wall->surfaces[k];
+    for (int d = 0; d < 3; d++) {
+      const bool periodic = (d < dim) && domain->periodicity[d];
+      if (s.kind == HardSphere::WallSurface::PLANE && s.n[d] != 0.0 && periodic)
+        error->all(FLERR,
+                   "Fix wall/hardsphere {}: plane normal has a component along periodic "
+                   "dimension {}",
+                   id, "xyz"[d]);
+      if (s.kind == HardSphere::WallSurface::CYLINDER && s.n[d] == 0.0 && periodic)
+        error->all(FLERR,
+                   "Fix wall/hardsphere {}: a cylinder must not cross periodic dimension {} "
+                   "(make the box non-periodic there, or use an axis along it)",
+                   id, "xyz"[d]);
+    }
+    if (dim == 2 && s.kind == HardSphere::WallSurface::PLANE && s.n[2] != 0.0)
+      error->all(FLERR, "Fix wall/hardsphere {}: in 2d a plane normal must have no z component",
+                 id);
+    if (dim == 2 && s.kind == HardSphere::WallSurface::CYLINDER && s.n[2] != 1.0)
+      error->all(FLERR, "Fix wall/hardsphere {}: in 2d a cylinder axis must be z", id);
+  }
+  const double *a = wall->motion.axis;
+  if (dim == 2 && wall->motion.kind == HardSphere::WallMotion::OSCILLATE && a[2] != 0.0)
+    error->all(FLERR, "Fix wall/hardsphere {}: in 2d oscillate must have no z component", id);
+
+  // join every fix nve/hardsphere: the wall's contacts are events in its loop
+  detach();
+  for (auto &f : modify->get_fix_by_style("^nve/hardsphere$")) {
+    auto *nve = dynamic_cast<FixNVEHardsphere *>(f);
+    if (!nve) continue;
+    nve->add_source(wall, id);
+    wall->mask = &nve->engine_mask();
+    attached.emplace_back(f->id);
+  }
+  if (attached.empty())
+    error->all(FLERR,
+               "Fix wall/hardsphere {} requires fix nve/hardsphere (it moves the spheres "
+               "and resolves the wall contacts)",
+               id);
+  if (attached.size() > 1)
+    error->all(FLERR, "Fix wall/hardsphere {}: only one fix nve/hardsphere may be defined", id);
+}
+
+/* ----------------------------------------------------------------------
+   after the drift: report spheres found behind a surface
+------------------------------------------------------------------------- */
+
+void FixWallHardsphere::post_integrate()
+{
+  if (wall->violations.empty()) return;
+  auto *nve = dynamic_cast<FixNVEHardsphere *>(modify->get_fix_by_id(attached[0]));
+  if (nwarn < NWARN_MAX && comm->me == 0) {
+    nwarn++;
+    std::string msg = fmt::format("Fix wall/hardsphere {}: {} sphere predictions found spheres "
+                                  "behind the wall at step {}:",
+                                  id, wall->nviolations, update->ntimestep);
+    for (const auto &v : wall->violations)
+      msg +=
+          fmt::format(" atom {} at ({:.8g} {:.8g} {:.8g}) behind surface {} by {:.3g};",
+                      nve ? nve->tag_of(v.i) : -1, v.x[0], v.x[1], v.x[2], v.surface + 1, v.depth);
+    msg += " they collide at once when approaching the surface and are left to cross back "
+           "otherwise";
+    if (nwarn == NWARN_MAX) msg += "; further warnings suppressed";
+    error->warning(FLERR, msg);
+  }
+  wall->violations.clear();
+  wall->nviolations = 0;
+}
+
+/* ----------------------------------------------------------------------
+   vector: 1 wall collisions this step, 2 in total, 3-5 force on the wall this step
+   (momentum received / dt), 6-8 total momentum received, 9-11 displacement from the given
+   position, 12-14 wall velocity
+   array (one row per surface): columns 1-8 as vector values 1-8
+------------------------------------------------------------------------- */
+
+double FixWallHardsphere::compute_array(int i, int j)
+{
+  if (i < 0 || i >= static_cast<int>(wall->surfaces.size()) || j < 0 || j >= NCOLS) return 0.0;
+  const double fscale = 1.0 / (update->dt * force->ftm2v);
+  switch (j) {
+    case 0:
+      return wall->hits_step[i];
+    case 1:
+      return wall->hits_total[i];
+    case 2:
+    case 3:
+    case 4:
+      return wall->impulse_step[3 * i + j - 2] * fscale;
+    default:
+      return wall->impulse_total[3 * i + j - 5];
+  }
+}
+
+double FixWallHardsphere::compute_vector(int n)
+{
+  if (n < 0 || n >= 14) return 0.0;
+  if (n < NCOLS) {
+    double sum = 0.0;
+    for (int i = 0; i < static_cast<int>(wall->surfaces.size()); i++) sum += compute_array(i, n);
+    return sum;
+  }
+  double d[3], u[3];
+  const double t = current_time();
+  wall->displacement(t, d);
+  wall->velocity(t, u);
+  return n < 11 ? d[n - 8] : u[n - 11];
+}
+
+/* ----------------------------------------------------------------------
+   restart: the motion's start time (so that an oscillation keeps its phase and a translation
+   its progress) and the tallies
+------------------------------------------------------------------------- */
+
+void FixWallHardsphere::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const int ns = static_cast<int>(wall->surfaces.size());
+  std::vector<double> buf;
+  buf.push_back(ns);
+  buf.push_back(wall->origin);
+  for (int i = 0; i < ns; i++) {
+    buf.push_back(wall->hits_total[i]);
+    for (int k = 0; k < 3; k++) buf.push_back(wall->impulse_total[3 * i + k]);
+  }
+  const int size = static_cast<int>(buf.size() * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(buf.data(), sizeof(double), buf.size(), fp);
+}
+
+void FixWallHardsphere::restart(char *buf)
+{
+  auto *b = reinterpret_cast<double *>(buf);
+  const int ns = static_cast<int>(b[0]);
+  if (ns != static_cast<int>(wall->surfaces.size()))
+    error->all(FLERR, "Fix wall/hardsphere {}: the restart file has {} surfaces, this fix {}", id,
+               ns, wall->surfaces.size());
+  wall->origin = b[1];
+  for (int i = 0; i < ns; i++) {
+    wall->hits_total[i] = b[2 + 4 * i];
+    for (int k = 0; k < 3; k++) wall->impulse_total[3 * i + k] = b[3 + 4 * i + k];
+  }
+}
