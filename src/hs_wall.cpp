@@ -126,9 +126,11 @@ void Wall::gap_rate(const WallSurface &s, double tau, double t, const double *x,
 {
   const double h = tau - t;
   const double tm = t0_ + tau - origin;
-  double d[3], ud[3];
-  motion.displacement(tm, d);
-  motion.velocity(tm, ud);
+  if (tm != cache_t_) {
+    motion.state(tm, cache_d_, cache_u_);
+    cache_t_ = tm;
+  }
+  const double *d = cache_d_, *ud = cache_u_;
   double y[3], u[3];
   for (int k = 0; k < 3; k++) {
     y[k] = x[k] + v[k] * h + 0.5 * g_[k] * h * h - d[k] - s.p[k];
@@ -191,8 +193,7 @@ double Wall::contact(const WallSurface &s, double t, double tend, const double *
         // |d/dt y_perp| and |y_perp| over the piece
         const double tm = t0_ + start - origin;
         double d[3], ud[3], y[3], u[3], yp[3], up[3];
-        motion.displacement(tm, d);
-        motion.velocity(tm, ud);
+        motion.state(tm, d, ud);
         const double h = start - t;
         for (int c = 0; c < 3; c++) {
           y[c] = x[c] + v[c] * h + 0.5 * g_[c] * h * h - d[c] - s.p[c];
@@ -204,6 +205,11 @@ double Wall::contact(const WallSurface &s, double t, double tend, const double *
         const double Y = std::sqrt(dot3(yp, yp)) + V * L;
         const double rho = s.inside ? s.radius - radius : s.radius + radius;
         M = (V * V + Y * acc) / rho;
+      }
+      // the gap cannot close on this piece when its lower bound stays positive
+      if (f0 + std::min(0.0, f1) * L - 0.5 * M * L * L > 0.0) {
+        start = end;
+        continue;
       }
       auto fd = [&](double tau, double &f, double &fp) {
         gap_rate(s, tau, t, x, v, radius, f, fp);
@@ -238,8 +244,12 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   double best = -1.0;
   for (size_t s = 0; s < surfaces.size(); s++) {
     if (!active_[s]) continue;
-    const double gp = gap(static_cast<int>(s), x, radius, t0_ + t);
-    if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
+    double f0, f1;
+    gap_rate(surfaces[s], t, t, x, v, radius, f0, f1);
+    if (f0 < 0.0) {
+      const double gp = gap(static_cast<int>(s), x, radius, t0_ + t);
+      if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
+    }
     bool recheck;
     const double tc = contact(surfaces[s], t, tend, x, v, radius, recheck);
     if (tc >= 0.0 && (best < 0.0 || tc < best)) {
@@ -329,7 +339,7 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
       out.guard = 2;
     }
   }
-  if (e_n * un < vsep) e_n = std::min(1.0, vsep / un);
+  if (e_n * un < vsep) e_n = vsep / un;    // may exceed 1: lifts a slow sphere to vsep
   const bool spin = c.spin && e_t != 1.0;
   const CollisionResult res =
       collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin);

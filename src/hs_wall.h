@@ -84,6 +84,8 @@ class Wall : public EventSource {
  private:
   double t0_ = 0.0, T_ = 0.0, g_[3] = {0.0, 0.0, 0.0};
   std::vector<char> active_;
+  // the wall state at the last motion time asked for (predictions of one sphere share it)
+  mutable double cache_t_ = -1e300, cache_d_[3] = {0, 0, 0}, cache_u_[3] = {0, 0, 0};
   bool polynomial(const WallSurface &s) const;
   double contact(const WallSurface &s, double t, double tend, const double *x, const double *v,
                  double radius, bool &recheck) const;

@@ -25,6 +25,22 @@ void WallMotion::displacement(double t, double *d) const
   }
 }
 
+void WallMotion::state(double t, double *d, double *u) const
+{
+  if (kind != OSCILLATE) {
+    displacement(t, d);
+    velocity(t, u);
+    return;
+  }
+  const double arg = omega * (t < 0.0 ? 0.0 : t) + phase;
+  const double a = amplitude * std::sin(arg);
+  const double b = t < 0.0 ? 0.0 : amplitude * omega * std::cos(arg);
+  for (int k = 0; k < 3; k++) {
+    d[k] = a * axis[k];
+    u[k] = b * axis[k];
+  }
+}
+
 void WallMotion::velocity(double t, double *u) const
 {
   u[0] = u[1] = u[2] = 0.0;

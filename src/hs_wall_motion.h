@@ -23,6 +23,8 @@ struct WallMotion {
   double amplitude = 0.0, omega = 0.0, phase = 0.0;          // OSCILLATE
 
   void displacement(double t, double *d) const;
+  // displacement and velocity together (one sine and cosine evaluation)
+  void state(double t, double *d, double *u) const;
   void velocity(double t, double *u) const;
   void acceleration(double t, double *a) const;
   // Largest |acceleration| along unit vector n (A omega^2 |n.e| when oscillating, else 0).

@@ -356,3 +356,122 @@ TEST(WallVibrated, InelasticBallLiftsOffAboveGammaOne)
   EXPECT_GT(max_height(1.05), 1e-3);
   EXPECT_GT(max_height(1.5), 1e-1);
 }
+
+// Containers under gravity and shaking hold their spheres for 1e6 steps: a closed box, a
+// capped cylinder shaken sideways and a rotating rough drum. Checked every 1000 steps: no
+// sphere behind a wall, no pair overlap beyond 1e-10 of a diameter.
+TEST(WallContainers, HoldSpheresFor1e6Steps)
+{
+  for (int scene = 0; scene < 3; scene++) {
+    EventEngine eng;
+    std::mt19937_64 rng(17 + scene);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> pos;
+    for (double z = 1.0; z < 4.0; z += 1.1)
+      for (double y = -1.65; y < 1.7; y += 1.1)
+        for (double x = -1.65; x < 1.7; x += 1.1) {
+          if (scene > 0 && x * x + y * y > 2.9 * 2.9) continue;
+          pos.insert(pos.end(), {x, y, z});
+        }
+    const int n = static_cast<int>(pos.size() / 3);
+    eng.resize(n);
+    for (int i = 0; i < n; i++) {
+      for (int d = 0; d < 3; d++) {
+        eng.x[3 * i + d] = pos[3 * i + d];
+        eng.v[3 * i + d] = u(rng);
+        eng.w[3 * i + d] = 0.0;
+      }
+      eng.radius[i] = (i % 4 == 0) ? 0.35 : 0.5;
+      eng.mass[i] = std::pow(eng.radius[i], 3);
+      eng.type[i] = 1;
+    }
+    const double lo[3] = {-5, -5, -5}, hi[3] = {5, 5, 6};
+    const bool per[3] = {false, false, false};
+    eng.set_box(lo, hi, per);
+    CoeffTable coeffs;
+    coeffs.resize(1);
+    coeffs.en[3] = 0.7;
+    coeffs.et[3] = 0.4;
+    eng.set_coeffs(&coeffs);
+    // dense beds under gravity need a collapse guard for wedged spheres (a sphere squeezed
+    // between a wall and its neighbours): the TC model keeps rapid sequences elastic
+    EngineParams p;
+    p.vmin = 1e-4;
+    p.tc = 1e-3;
+    p.spin = true;
+    eng.set_params(p);
+    Wall box, side;
+    double g[3] = {0.0, 0.0, -1.0};
+    WallSurface cyl;
+    cyl.kind = WallSurface::CYLINDER;
+    cyl.radius = 3.0;
+    cyl.inside = true;
+    if (scene == 0) {
+      // closed box [-2.5, 2.5]^2 x [0, 5] shaken vertically at Gamma = 3
+      for (int d = 0; d < 3; d++)
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+          WallSurface s;
+          s.n[0] = s.n[1] = s.n[2] = 0.0;
+          s.n[d] = -sgn;
+          s.p[d] = d == 2 ? (sgn < 0 ? 0.0 : 5.0) : 2.5 * sgn;
+          box.surfaces.push_back(s);
+        }
+      box.motion.kind = WallMotion::OSCILLATE;
+      box.motion.axis[2] = 1.0;
+      box.motion.omega = 2.0 * M_PI;
+      box.motion.amplitude = 3.0 / (box.motion.omega * box.motion.omega);
+    } else {
+      // cylinder of radius 3 along z with a floor and a lid
+      box.surfaces = {plane(0.0, 1.0), plane(5.0, -1.0)};
+      side.surfaces = {cyl};
+      if (scene == 1) {
+        side.motion.kind = WallMotion::OSCILLATE;
+        side.motion.axis[0] = 1.0;
+        side.motion.omega = 2.0 * M_PI;
+        side.motion.amplitude = 2.0 / (side.motion.omega * side.motion.omega);
+        g[0] = -0.5;    // tilted gravity: presses the bed on the side wall too
+      } else {
+        // drum: the axis horizontal would need caps across x; here gravity lies in the
+        // cross-section and the rough side wall turns
+        side.surfaces[0].spin = 0.4;
+        g[0] = 0.0;
+        g[1] = -1.0;
+        g[2] = 0.0;
+        side.et = 0.2;
+      }
+      side.en = 0.8;
+    }
+    box.en = 0.8;
+    box.et = 0.5;
+    eng.add_source(&box);
+    if (scene > 0) eng.add_source(&side);
+    const int nsteps = getenv("HS_STEPS") ? atoi(getenv("HS_STEPS")) : 1000000;
+    double t = 0.0, worst_wall = 1e300, worst_pair = 1e300;
+    int64_t wall_events = 0;
+    const double dt = 0.01;
+    for (int s = 0; s < nsteps; s++) {
+      StepStats st = eng.step(dt, g, t);
+      ASSERT_FALSE(st.aborted) << "scene " << scene << " step " << s << " pairs " << st.collisions
+                               << " walls " << st.source_events << " rechecks " << st.rechecks
+                               << " busiest " << st.max_events_index << " with " << st.max_events;
+      t += dt;
+      wall_events += st.source_events;
+      if (s % 1000 != 999) continue;
+      for (int i = 0; i < n; i++) {
+        worst_wall = std::min(worst_wall, -box.penetration(i, &eng.x[3 * i], eng.radius[i], t));
+        if (scene > 0)
+          worst_wall = std::min(worst_wall, -side.penetration(i, &eng.x[3 * i], eng.radius[i], t));
+        for (int j = i + 1; j < n; j++) {
+          double d[3] = {eng.x[3 * j] - eng.x[3 * i], eng.x[3 * j + 1] - eng.x[3 * i + 1],
+                         eng.x[3 * j + 2] - eng.x[3 * i + 2]};
+          const double c = eng.radius[i] + eng.radius[j];
+          worst_pair = std::min(worst_pair, (std::sqrt(dot3(d, d)) - c) / c);
+        }
+      }
+    }
+    EXPECT_GE(worst_wall, 0.0) << "scene " << scene;
+    EXPECT_GT(worst_pair, -1e-10) << "scene " << scene;
+    EXPECT_GT(wall_events, 10000) << "scene " << scene;
+    EXPECT_EQ(box.nviolations + side.nviolations, 0) << "scene " << scene;
+  }
+}
