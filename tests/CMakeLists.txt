@@ -31,3 +31,12 @@ foreach(np 2 4)
   set_tests_properties(mpi${np}_styles PROPERTIES LABELS mpi TIMEOUT 900
     ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()
+
+# Examples whose printed result is checked against the prediction it states
+add_test(NAME example_vibrated_ball
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR}/examples/vibrated_ball in.vibrated_ball
+    "/cos\\(impact phase\\)/ { m = \$5 + 0; p = \$7 + 0; found = 1 }
+     /impacts in/ { n = \$2; per = \$5 }
+     END { if (!found || (m - p) > 1e-4 || (p - m) > 1e-4 || n < per - 1 || n > per + 1) exit 1 }")
+set_tests_properties(example_vibrated_ball PROPERTIES LABELS examples TIMEOUT 300)
