@@ -120,8 +120,72 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
                  side);
     wall->surfaces.push_back(s);
     iarg += 6;
+  } else if (prim == "disk") {
+    if (iarg + 9 > narg) utils::missing_cmd_args(FLERR, cmd + " disk", error);
+    WallSurface s;
+    s.kind = WallSurface::DISK;
+    double len = 0.0;
+    for (int d = 0; d < 3; d++) {
+      s.p[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+      s.n[d] = utils::numeric(FLERR, arg[iarg + 4 + d], false, lmp);
+      len += s.n[d] * s.n[d];
+    }
+    if (len == 0.0) error->all(FLERR, iarg + 4, "Fix wall/hardsphere disk normal must not be zero");
+    for (double &c : s.n) c /= std::sqrt(len);
+    s.radius = utils::numeric(FLERR, arg[iarg + 7], false, lmp);
+    s.rin = utils::numeric(FLERR, arg[iarg + 8], false, lmp);
+    if (s.radius <= 0.0)
+      error->all(FLERR, iarg + 7, "Fix wall/hardsphere disk radius {} must be > 0", s.radius);
+    if (s.rin < 0.0 || s.rin >= s.radius)
+      error->all(FLERR, iarg + 8,
+                 "Fix wall/hardsphere disk hole radius {} must be >= 0 and less than the radius {}",
+                 s.rin, s.radius);
+    wall->surfaces.push_back(s);
+    WallSurface edge = s;
+    edge.kind = WallSurface::RIM;
+    wall->surfaces.push_back(edge);
+    if (s.rin > 0.0) {
+      edge.radius = s.rin;
+      wall->surfaces.push_back(edge);
+    }
+    iarg += 9;
+  } else if (prim == "tube") {
+    if (iarg + 7 > narg) utils::missing_cmd_args(FLERR, cmd + " tube", error);
+    WallSurface s;
+    s.kind = WallSurface::TUBE;
+    const std::string dim = arg[iarg + 1];
+    int ax = -1;
+    if (dim == "x") ax = 0;
+    if (dim == "y") ax = 1;
+    if (dim == "z") ax = 2;
+    if (ax < 0)
+      error->all(FLERR, iarg + 1, "Fix wall/hardsphere tube axis {} must be x, y or z", dim);
+    s.n[0] = s.n[1] = s.n[2] = 0.0;
+    s.n[ax] = 1.0;
+    const double c1 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+    const double c2 = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+    s.p[(ax + 1) % 3] = ax == 1 ? c2 : c1;
+    s.p[(ax + 2) % 3] = ax == 1 ? c1 : c2;
+    s.radius = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+    if (s.radius <= 0.0)
+      error->all(FLERR, iarg + 4, "Fix wall/hardsphere tube radius {} must be > 0", s.radius);
+    const double lo = utils::numeric(FLERR, arg[iarg + 5], false, lmp);
+    const double hi = utils::numeric(FLERR, arg[iarg + 6], false, lmp);
+    if (lo >= hi)
+      error->all(FLERR, iarg + 5, "Fix wall/hardsphere tube: lo = {} must be less than hi = {}", lo,
+                 hi);
+    s.p[ax] = lo;
+    s.length = hi - lo;
+    wall->surfaces.push_back(s);
+    WallSurface edge = s;
+    edge.kind = WallSurface::RIM;
+    wall->surfaces.push_back(edge);
+    edge.p[ax] = hi;
+    wall->surfaces.push_back(edge);
+    iarg += 7;
   } else {
-    error->all(FLERR, iarg, "Unknown fix wall/hardsphere primitive {}: use plane, box or cylinder",
+    error->all(FLERR, iarg,
+               "Unknown fix wall/hardsphere primitive {}: use plane, box, cylinder, disk or tube",
                prim);
   }
 
@@ -201,7 +265,8 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
   if (wall->motion.phase != 0.0 && !oscillate)
     error->all(FLERR, "Fix wall/hardsphere phase requires oscillate");
   if (rotate != 0.0 && prim == "box")
-    error->all(FLERR, "Fix wall/hardsphere rotate applies to a plane or a cylinder, not a box");
+    error->all(FLERR,
+               "Fix wall/hardsphere rotate applies to a plane, cylinder, disk or tube, not a box");
   if (translate) {
     wall->motion.kind = WallMotion::TRANSLATE;
     if (has_stop) {
@@ -277,6 +342,36 @@ void FixWallHardsphere::init()
                    "(make the box non-periodic there, or use an axis along it)",
                    id, "xyz"[d]);
     }
+    const bool finite = s.kind == HardSphere::WallSurface::DISK ||
+        s.kind == HardSphere::WallSurface::TUBE || s.kind == HardSphere::WallSurface::RIM;
+    if (finite) {
+      // a finite surface is seen without periodic images: it must stay inside the box
+      double c[3], bound = s.radius;
+      for (int d = 0; d < 3; d++) c[d] = s.p[d];
+      if (s.kind == HardSphere::WallSurface::TUBE) {
+        for (int d = 0; d < 3; d++) c[d] += 0.5 * s.length * s.n[d];
+        bound = std::sqrt(s.radius * s.radius + 0.25 * s.length * s.length);
+      }
+      bound += wall->motion.kind == HardSphere::WallMotion::OSCILLATE
+          ? std::fabs(wall->motion.amplitude)
+          : 0.0;
+      for (int d = 0; d < dim; d++)
+        if (domain->periodicity[d] &&
+            (c[d] - bound < domain->boxlo[d] || c[d] + bound > domain->boxhi[d]))
+          error->all(FLERR,
+                     "Fix wall/hardsphere {}: a disk or tube must stay inside the box in "
+                     "periodic dimension {} (it has no periodic images)",
+                     id, "xyz"[d]);
+      if (wall->motion.kind == HardSphere::WallMotion::TRANSLATE)
+        for (int d = 0; d < dim; d++)
+          if (domain->periodicity[d] && wall->motion.vel[d] != 0.0)
+            error->all(FLERR,
+                       "Fix wall/hardsphere {}: a disk or tube must not translate along "
+                       "periodic dimension {}",
+                       id, "xyz"[d]);
+    }
+    if (dim == 2 && finite)
+      error->all(FLERR, "Fix wall/hardsphere {}: disks and tubes need a 3d simulation", id);
     if (dim == 2 && s.kind == HardSphere::WallSurface::PLANE && s.n[2] != 0.0)
       error->all(FLERR, "Fix wall/hardsphere {}: in 2d a plane normal must have no z component",
                  id);

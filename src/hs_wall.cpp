@@ -15,12 +15,18 @@
 namespace HardSphere {
 
 static constexpr int MAX_VIOLATIONS = 10;
+static constexpr int MAX_CROSSINGS = 8;    // invalid roots passed in one search before a recheck
 
-// component of a normal to the unit vector a
+// component of y normal to the unit vector a
 static void perp(const double *y, const double *a, double *out)
 {
   const double c = dot3(y, a);
   for (int k = 0; k < 3; k++) out[k] = y[k] - c * a[k];
+}
+
+static double norm3(const double *a)
+{
+  return std::sqrt(dot3(a, a));
 }
 
 void Wall::init_tallies()
@@ -33,17 +39,30 @@ void Wall::init_tallies()
   active_.assign(ns, 1);
 }
 
+// Signed distance of the sphere surface from surface s (negative: overlapping the wall).
 double Wall::gap(int s, const double *x, double radius, double t) const
 {
   const WallSurface &w = surfaces[s];
   double d[3];
   displacement(t, d);
   const double y[3] = {x[0] - d[0] - w.p[0], x[1] - d[1] - w.p[1], x[2] - d[2] - w.p[2]};
-  if (w.kind == WallSurface::PLANE) return dot3(w.n, y) - radius;
+  const double z = dot3(w.n, y);
   double yp[3];
   perp(y, w.n, yp);
-  const double r = std::sqrt(dot3(yp, yp));
-  return w.inside ? (w.radius - radius) - r : r - (w.radius + radius);
+  const double r = norm3(yp);
+  switch (w.kind) {
+    case WallSurface::PLANE:
+      return z - radius;
+    case WallSurface::CYLINDER:
+      return w.inside ? (w.radius - radius) - r : r - (w.radius + radius);
+    case WallSurface::DISK:
+      return (r >= w.rin && r <= w.radius) ? std::fabs(z) - radius : 1e300;
+    case WallSurface::TUBE:
+      return (z >= 0.0 && z <= w.length) ? std::fabs(r - w.radius) - radius : 1e300;
+    case WallSurface::RIM:
+      return std::sqrt(z * z + (r - w.radius) * (r - w.radius)) - radius;
+  }
+  return 1e300;
 }
 
 void Wall::begin_step(double, double)
@@ -83,7 +102,7 @@ bool Wall::reachable(const double *lo, const double *hi, double reach)
         smin = std::min(smin, dot3(w.n, y));
       }
       on = smin - reach - delta <= 0.0;
-    } else if (w.inside) {
+    } else if (w.kind == WallSurface::CYLINDER && w.inside) {
       double rmax = 0.0;
       for (int c = 0; c < 8; c++) {
         const double y[3] = {((c & 1) ? hi[0] : lo[0]) - w.p[0] - d0[0],
@@ -91,17 +110,31 @@ bool Wall::reachable(const double *lo, const double *hi, double reach)
                              ((c & 4) ? hi[2] : lo[2]) - w.p[2] - d0[2]};
         double yp[3];
         perp(y, w.n, yp);
-        rmax = std::max(rmax, std::sqrt(dot3(yp, yp)));
+        rmax = std::max(rmax, norm3(yp));
       }
       on = rmax + reach + delta >= w.radius;
-    } else {
+    } else if (w.kind == WallSurface::CYLINDER) {
       double y[3], yp[3], h[3];
       for (int k = 0; k < 3; k++) {
         y[k] = 0.5 * (lo[k] + hi[k]) - w.p[k] - d0[k];
         h[k] = 0.5 * (hi[k] - lo[k]);
       }
       perp(y, w.n, yp);
-      on = std::sqrt(dot3(yp, yp)) - std::sqrt(dot3(h, h)) - reach - delta <= w.radius;
+      on = norm3(yp) - norm3(h) - reach - delta <= w.radius;
+    } else {
+      // finite surfaces: their bounding sphere against the box
+      double c[3], bound = w.radius;
+      for (int k = 0; k < 3; k++) c[k] = w.p[k] + d0[k];
+      if (w.kind == WallSurface::TUBE) {
+        for (int k = 0; k < 3; k++) c[k] += 0.5 * w.length * w.n[k];
+        bound = std::sqrt(w.radius * w.radius + 0.25 * w.length * w.length);
+      }
+      double dist2 = 0.0;
+      for (int k = 0; k < 3; k++) {
+        const double e = std::max({lo[k] - c[k], 0.0, c[k] - hi[k]});
+        dist2 += e * e;
+      }
+      on = std::sqrt(dist2) <= bound + reach + delta;
     }
     active_[s] = on ? 1 : 0;
     any = any || on;
@@ -112,17 +145,15 @@ bool Wall::reachable(const double *lo, const double *hi, double reach)
 bool Wall::polynomial(const WallSurface &s) const
 {
   if (!motion.smooth_polynomial()) return false;
-  if (s.kind == WallSurface::PLANE) return true;
+  if (s.kind == WallSurface::PLANE || s.kind == WallSurface::DISK) return true;
+  if (s.kind == WallSurface::RIM) return false;
   double gp[3];
   perp(g_, s.n, gp);
   return dot3(gp, gp) == 0.0;
 }
 
-// Gap f and its rate f' at drift time tau for a sphere with lab x, v at drift time t. For a
-// cylinder f = (rho^2 - r^2) / (2 rho) inside (rho = Rc - R) and (r^2 - rho^2) / (2 rho)
-// outside (rho = Rc + R): the distance to contact near the wall, smooth everywhere.
-void Wall::gap_rate(const WallSurface &s, double tau, double t, const double *x, const double *v,
-                    double radius, double &f, double &fp) const
+void Wall::relative(const WallSurface &s, double tau, double t, const double *x, const double *v,
+                    double *y, double *u) const
 {
   const double h = tau - t;
   const double tm = t0_ + tau - origin;
@@ -130,99 +161,244 @@ void Wall::gap_rate(const WallSurface &s, double tau, double t, const double *x,
     motion.state(tm, cache_d_, cache_u_);
     cache_t_ = tm;
   }
-  const double *d = cache_d_, *ud = cache_u_;
-  double y[3], u[3];
   for (int k = 0; k < 3; k++) {
-    y[k] = x[k] + v[k] * h + 0.5 * g_[k] * h * h - d[k] - s.p[k];
-    u[k] = v[k] + g_[k] * h - ud[k];
+    y[k] = x[k] + v[k] * h + 0.5 * g_[k] * h * h - cache_d_[k] - s.p[k];
+    u[k] = v[k] + g_[k] * h - cache_u_[k];
   }
-  if (s.kind == WallSurface::PLANE) {
-    f = dot3(s.n, y) - radius;
-    fp = dot3(s.n, u);
-    return;
+}
+
+int Wall::nbranches(const WallSurface &s) const
+{
+  return (s.kind == WallSurface::DISK || s.kind == WallSurface::TUBE) ? 2 : 1;
+}
+
+// Gap f and its rate f' of branch b. Cylinders and tubes use f = (rho^2 - r^2) / (2 rho) inside
+// (rho = Rc - R) and (r^2 - rho^2) / (2 rho) outside (rho = Rc + R), rims
+// f = (D^2 - R^2) / (2 R) with D the distance to the circle: near contact each is the distance
+// to contact, and each is smooth where a contact can happen.
+void Wall::eval(const WallSurface &s, int b, const double *y, const double *u, double radius,
+                double &f, double &fp) const
+{
+  switch (s.kind) {
+    case WallSurface::PLANE:
+      f = dot3(s.n, y) - radius;
+      fp = dot3(s.n, u);
+      return;
+    case WallSurface::DISK: {
+      const double sg = b == 0 ? 1.0 : -1.0;
+      f = sg * dot3(s.n, y) - radius;
+      fp = sg * dot3(s.n, u);
+      return;
+    }
+    case WallSurface::CYLINDER:
+    case WallSurface::TUBE: {
+      double yp[3], up[3];
+      perp(y, s.n, yp);
+      perp(u, s.n, up);
+      const bool in = s.kind == WallSurface::CYLINDER ? s.inside : b == 0;
+      if (in) {
+        const double rho = s.radius - radius;
+        f = (rho * rho - dot3(yp, yp)) / (2.0 * rho);
+        fp = -dot3(yp, up) / rho;
+      } else {
+        const double rho = s.radius + radius;
+        f = (dot3(yp, yp) - rho * rho) / (2.0 * rho);
+        fp = dot3(yp, up) / rho;
+      }
+      return;
+    }
+    case WallSurface::RIM: {
+      double yp[3], up[3];
+      perp(y, s.n, yp);
+      perp(u, s.n, up);
+      const double r = norm3(yp), a = s.radius;
+      f = (dot3(y, y) + a * a - 2.0 * a * r - radius * radius) / (2.0 * radius);
+      fp = (dot3(y, u) - (r > 0.0 ? a * dot3(yp, up) / r : 0.0)) / radius;
+      return;
+    }
   }
-  double yp[3], up[3];
-  perp(y, s.n, yp);
-  perp(u, s.n, up);
-  if (s.inside) {
-    const double rho = s.radius - radius;
-    f = (rho * rho - dot3(yp, yp)) / (2.0 * rho);
-    fp = -dot3(yp, up) / rho;
-  } else {
-    const double rho = s.radius + radius;
-    f = (dot3(yp, yp) - rho * rho) / (2.0 * rho);
-    fp = dot3(yp, up) / rho;
+}
+
+// Whether a contact of branch b at relative position y is on the surface (the face of a disk
+// within its annulus, the side of a tube within its length); with at_once, also whether a
+// closed gap belongs to this branch (the sphere centre on that face's or side's side).
+bool Wall::valid(const WallSurface &s, int b, const double *y, double radius, bool at_once) const
+{
+  if (s.kind == WallSurface::DISK) {
+    double yp[3];
+    perp(y, s.n, yp);
+    const double r = norm3(yp), z = dot3(s.n, y);
+    return r >= s.rin && r <= s.radius && (!at_once || (b == 0 ? z > 0.0 : z < 0.0));
   }
+  if (s.kind == WallSurface::TUBE) {
+    double yp[3];
+    perp(y, s.n, yp);
+    const double z = dot3(s.n, y);
+    if (b == 0 && s.radius <= radius) return false;    // no room inside
+    return z >= 0.0 && z <= s.length &&
+        (!at_once || (b == 0 ? norm3(yp) < s.radius : norm3(yp) > s.radius));
+  }
+  return true;
+}
+
+// First valid contact of branch b in [a, end): the first closing zero of its gap where the
+// contact lies on the surface. A zero off the surface (a sphere passing beside a disk or
+// beyond the end of a tube) is stepped over: the search goes on after the gap opens again.
+// (While the gap stays closed off the surface, the sphere cannot reach the surface without
+// first touching a rim, which is a surface of its own.)
+double Wall::search(const WallSurface &s, int b, double a, double end, double t, const double *x,
+                    const double *v, double radius, bool &recheck) const
+{
+  const bool poly = polynomial(s);
+  double y[3], u[3], f0, f1;
+  relative(s, a, t, x, v, y, u);
+  eval(s, b, y, u, radius, f0, f1);
+
+  // the bound on |f''| for the bounded search
+  double M = 0.0;
+  const double L = end - a;
+  if (!poly) {
+    if (s.kind == WallSurface::PLANE || s.kind == WallSurface::DISK)
+      M = std::fabs(dot3(s.n, g_)) + motion.accel_bound(s.n);
+    else {
+      double gp[3], yp[3], up[3];
+      perp(g_, s.n, gp);
+      perp(y, s.n, yp);
+      perp(u, s.n, up);
+      const double accp = norm3(gp) + motion.accel_bound_perp(s.n);
+      const double Vp = norm3(up) + accp * L;
+      if (s.kind == WallSurface::RIM) {
+        // reach of the sphere in this piece; a rim out of reach costs nothing more
+        const double acc = norm3(g_) + motion.accel_bound_perp(s.n) + motion.accel_bound(s.n);
+        const double V = norm3(u) + acc * L;
+        const double reach = V * L;
+        const double r = norm3(yp), z = dot3(s.n, y);
+        const double D = std::sqrt(z * z + (r - s.radius) * (r - s.radius));
+        if (D - radius - reach > 0.0) return -1.0;
+        const double rmin = r - reach;
+        if (rmin <= 0.1 * s.radius) {
+          // near the axis the rim's gap is not smooth (only small holes can be touched from
+          // there): look again half-way; on a vanishing interval the sphere has not moved and
+          // only a closing contact now counts
+          if (L > 1e-9 * T_) {
+            recheck = true;
+            return a + 0.5 * L;
+          }
+          return (f0 <= tol * radius && f1 < 0.0) ? a : -1.0;
+        }
+        const double Y = norm3(y) + V * L;
+        M = (V * V + Y * acc + s.radius * (Vp * Vp / rmin + accp)) / radius;
+      } else {
+        const double Y = norm3(yp) + Vp * L;
+        const bool in = s.kind == WallSurface::CYLINDER ? s.inside : b == 0;
+        M = (Vp * Vp + Y * accp) / (in ? s.radius - radius : s.radius + radius);
+      }
+    }
+    // the gap cannot close on this piece when its lower bound stays positive
+    if (f0 + std::min(0.0, f1) * L - 0.5 * M * L * L > 0.0) return -1.0;
+  }
+  double f2 = 0.0;
+  if (poly) {
+    if (s.kind == WallSurface::PLANE)
+      f2 = dot3(s.n, g_);
+    else if (s.kind == WallSurface::DISK)
+      f2 = (b == 0 ? 1.0 : -1.0) * dot3(s.n, g_);
+    else {
+      double up[3];
+      perp(u, s.n, up);
+      const bool in = s.kind == WallSurface::CYLINDER ? s.inside : b == 0;
+      f2 = in ? -dot3(up, up) / (s.radius - radius) : dot3(up, up) / (s.radius + radius);
+    }
+  }
+  auto fd = [&](double tau, double &f, double &fp) {
+    double yy[3], uu[3];
+    relative(s, tau, t, x, v, yy, uu);
+    eval(s, b, yy, uu, radius, f, fp);
+  };
+  auto fneg = [&](double tau, double &f, double &fp) {
+    fd(tau, f, fp);
+    f = -f;
+    fp = -fp;
+  };
+  const double tol = this->tol * radius;
+
+  bool first = true;
+  for (int k = 0; k < MAX_CROSSINGS; k++) {
+    // a closed gap: a contact at once if it closes further on the surface; else wait until
+    // it opens (after an invalid zero, always)
+    if (f0 <= 0.0 || !first) {
+      if (first && f1 < 0.0) {
+        relative(s, a, t, x, v, y, u);
+        if (valid(s, b, y, radius, true)) return a;
+      }
+      double up;
+      if (poly)
+        up = quadratic_contact(-std::min(f0, 0.0), -f1, -f2, end - a);
+      else {
+        const RootSearch r = bounded_contact(fneg, a, end, M, tol);
+        if (r.recheck) {
+          recheck = true;
+          return r.t;
+        }
+        up = r.t < 0.0 ? -1.0 : r.t - a;
+      }
+      if (up < 0.0) return -1.0;
+      // step just past the opening so that the closing search starts on the open side
+      a += up;
+      fd(a, f0, f1);
+      if (f1 < 0.0) f1 = 0.0;
+      f0 = std::max(f0, 0.0);
+    }
+    first = false;
+    // the next closing zero
+    double tc;
+    if (poly) {
+      const double dtc = quadratic_contact(f0, f1, f2, end - a);
+      tc = dtc < 0.0 ? -1.0 : a + dtc;
+    } else {
+      const RootSearch r = bounded_contact(fd, a, end, M, tol);
+      if (r.recheck) {
+        recheck = true;
+        return r.t;
+      }
+      tc = r.t;
+    }
+    if (tc < 0.0) return -1.0;
+    relative(s, tc, t, x, v, y, u);
+    if (valid(s, b, y, radius, false)) return tc;
+    a = tc;
+    fd(a, f0, f1);
+  }
+  recheck = true;    // many invalid zeros in a row: look again from here
+  return a;
 }
 
 double Wall::contact(const WallSurface &s, double t, double tend, const double *x, const double *v,
                      double radius, bool &recheck) const
 {
   recheck = false;
-  const bool poly = polynomial(s);
-  double start = t;
-  while (start < tend) {
-    // pieces between the kinks of the motion (a translation that stops)
-    const double k = motion.kink(t0_ + start - origin, t0_ + tend - origin);
-    const double end = std::min(tend, k + origin - t0_);
-    double f0, f1;
-    gap_rate(s, start, t, x, v, radius, f0, f1);
-    if (poly) {
-      double f2;
-      if (s.kind == WallSurface::PLANE)
-        f2 = dot3(s.n, g_);
-      else {
-        double ud[3], u[3], up[3];
-        motion.velocity(t0_ + start - origin, ud);
-        for (int c = 0; c < 3; c++) u[c] = v[c] + g_[c] * (start - t) - ud[c];
-        perp(u, s.n, up);
-        f2 = (s.inside ? -1.0 : 1.0) * dot3(up, up) /
-            (s.inside ? s.radius - radius : s.radius + radius);
-      }
-      const double tc = quadratic_contact(f0, f1, f2, end - start);
-      if (tc >= 0.0) return start + tc;
-    } else {
-      double M;
-      const double L = end - start;
-      if (s.kind == WallSurface::PLANE)
-        M = std::fabs(dot3(s.n, g_)) + motion.accel_bound(s.n);
-      else {
-        double gp[3];
-        perp(g_, s.n, gp);
-        const double acc = std::sqrt(dot3(gp, gp)) + motion.accel_bound_perp(s.n);
-        // |d/dt y_perp| and |y_perp| over the piece
-        const double tm = t0_ + start - origin;
-        double d[3], ud[3], y[3], u[3], yp[3], up[3];
-        motion.state(tm, d, ud);
-        const double h = start - t;
-        for (int c = 0; c < 3; c++) {
-          y[c] = x[c] + v[c] * h + 0.5 * g_[c] * h * h - d[c] - s.p[c];
-          u[c] = v[c] + g_[c] * h - ud[c];
+  double best = -1.0;
+  bool best_recheck = false;
+  for (int b = 0; b < nbranches(s); b++) {
+    double start = t;
+    while (start < tend) {
+      // pieces between the kinks of the motion (a translation that stops)
+      const double k = motion.kink(t0_ + start - origin, t0_ + tend - origin);
+      const double end = std::min(tend, k + origin - t0_);
+      bool rc = false;
+      const double tc = search(s, b, start, end, t, x, v, radius, rc);
+      if (tc >= 0.0) {
+        if (best < 0.0 || tc < best) {
+          best = tc;
+          best_recheck = rc;
         }
-        perp(y, s.n, yp);
-        perp(u, s.n, up);
-        const double V = std::sqrt(dot3(up, up)) + acc * L;
-        const double Y = std::sqrt(dot3(yp, yp)) + V * L;
-        const double rho = s.inside ? s.radius - radius : s.radius + radius;
-        M = (V * V + Y * acc) / rho;
+        break;
       }
-      // the gap cannot close on this piece when its lower bound stays positive
-      if (f0 + std::min(0.0, f1) * L - 0.5 * M * L * L > 0.0) {
-        start = end;
-        continue;
-      }
-      auto fd = [&](double tau, double &f, double &fp) {
-        gap_rate(s, tau, t, x, v, radius, f, fp);
-      };
-      const RootSearch r = bounded_contact(fd, start, end, M, tol * radius);
-      if (r.t >= 0.0) {
-        recheck = r.recheck;
-        return r.t;
-      }
+      start = end;
     }
-    start = end;
   }
-  return -1.0;
+  recheck = best_recheck;
+  return best;
 }
 
 void Wall::note_violation(int i, int s, double depth, const double *x)
@@ -244,12 +420,8 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   double best = -1.0;
   for (size_t s = 0; s < surfaces.size(); s++) {
     if (!active_[s]) continue;
-    double f0, f1;
-    gap_rate(surfaces[s], t, t, x, v, radius, f0, f1);
-    if (f0 < 0.0) {
-      const double gp = gap(static_cast<int>(s), x, radius, t0_ + t);
-      if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
-    }
+    const double gp = gap(static_cast<int>(s), x, radius, t0_ + t);
+    if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
     bool recheck;
     const double tc = contact(surfaces[s], t, tend, x, v, radius, recheck);
     if (tc >= 0.0 && (best < 0.0 || tc < best)) {
@@ -271,16 +443,33 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
   velocity(tabs, ud);
   // nc: unit vector from the sphere centre to the contact point
   double nc[3];
-  if (s.kind == WallSurface::PLANE) {
-    for (int k = 0; k < 3; k++) nc[k] = -s.n[k];
-  } else {
-    const double y[3] = {x[0] - d[0] - s.p[0], x[1] - d[1] - s.p[1], x[2] - d[2] - s.p[2]};
-    double yp[3];
-    perp(y, s.n, yp);
-    const double r = std::sqrt(dot3(yp, yp));
-    if (r == 0.0) return out;
-    const double sign = s.inside ? 1.0 : -1.0;
-    for (int k = 0; k < 3; k++) nc[k] = sign * yp[k] / r;
+  const double y[3] = {x[0] - d[0] - s.p[0], x[1] - d[1] - s.p[1], x[2] - d[2] - s.p[2]};
+  double yp[3];
+  perp(y, s.n, yp);
+  const double r = norm3(yp), z = dot3(s.n, y);
+  switch (s.kind) {
+    case WallSurface::PLANE:
+      for (int k = 0; k < 3; k++) nc[k] = -s.n[k];
+      break;
+    case WallSurface::DISK:
+      for (int k = 0; k < 3; k++) nc[k] = z > 0.0 ? -s.n[k] : s.n[k];
+      break;
+    case WallSurface::CYLINDER:
+    case WallSurface::TUBE: {
+      if (r == 0.0) return out;
+      const bool in = s.kind == WallSurface::CYLINDER ? s.inside : r < s.radius;
+      for (int k = 0; k < 3; k++) nc[k] = (in ? 1.0 : -1.0) * yp[k] / r;
+      break;
+    }
+    case WallSurface::RIM: {
+      // towards the nearest point of the circle
+      double q[3];
+      for (int k = 0; k < 3; k++) q[k] = (r > 0.0 ? s.radius * yp[k] / r : 0.0) - y[k];
+      const double len = norm3(q);
+      if (len == 0.0) return out;
+      for (int k = 0; k < 3; k++) nc[k] = q[k] / len;
+      break;
+    }
   }
   double vwall[3] = {ud[0], ud[1], ud[2]};
   if (s.spin != 0.0) {
@@ -297,7 +486,8 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
 
   // rest guard: the acceleration that can press the sphere onto the wall
   double press = std::max(0.0, dot3(g_, nc)) + motion.accel_bound(nc);
-  if (s.kind == WallSurface::CYLINDER && s.inside) {
+  if ((s.kind == WallSurface::CYLINDER && s.inside) ||
+      (s.kind == WallSurface::TUBE && r < s.radius)) {
     // sliding along the inside of a cylinder presses a sphere onto it: v_t^2 / (Rc - R)
     double up[3];
     perp(u, s.n, up);

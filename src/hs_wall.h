@@ -5,7 +5,8 @@
 
 // Hard walls as event sources of the collision engine (LAMMPS-free).
 //
-// A Wall is a set of surfaces (infinite planes, infinite cylinders) that share one rigid motion
+// A Wall is a set of surfaces (infinite planes and cylinders; disks, tubes and their rims) that
+// share one rigid motion
 // (WallMotion) and one pair of restitution coefficients; each surface may also spin about its
 // normal (plane) or axis (cylinder), which moves its material points tangentially.
 //
@@ -35,12 +36,18 @@
 namespace HardSphere {
 
 struct WallSurface {
-  enum Kind { PLANE, CYLINDER };
+  // PLANE: infinite, spheres on the +n side. CYLINDER: infinite, spheres inside or outside.
+  // DISK: finite plane (annulus rin..radius about p), both faces. TUBE: finite open cylinder
+  // (axis from p along n, length 'length'), both sides. RIM: a circle of radius 'radius' about
+  // p in the plane normal to n (the edges of disks and tubes).
+  enum Kind { PLANE, CYLINDER, DISK, TUBE, RIM };
   Kind kind = PLANE;
-  double p[3] = {0.0, 0.0, 0.0};    // a point of the plane / of the cylinder axis
-  double n[3] = {0.0, 0.0, 1.0};    // plane: unit normal, spheres on the +n side; cylinder: axis
-  double radius = 0.0;              // cylinder radius
-  bool inside = true;               // cylinder: spheres inside (else outside)
+  double p[3] = {0.0, 0.0, 0.0};    // a point of the plane / the axis; centre of disk and rim
+  double n[3] = {0.0, 0.0, 1.0};    // plane or disk normal, cylinder, tube or rim axis (unit)
+  double radius = 0.0;              // cylinder, tube or rim radius; outer radius of a disk
+  double rin = 0.0;                 // inner radius of a disk (its hole)
+  double length = 0.0;              // tube length
+  bool inside = true;               // CYLINDER: spheres inside (else outside)
   double spin = 0.0;                // angular velocity about n through p (right-handed)
 };
 
@@ -86,11 +93,20 @@ class Wall : public EventSource {
   std::vector<char> active_;
   // the wall state at the last motion time asked for (predictions of one sphere share it)
   mutable double cache_t_ = -1e300, cache_d_[3] = {0, 0, 0}, cache_u_[3] = {0, 0, 0};
+
+  // sphere relative to surface s at drift time tau, for lab x, v given at drift time t
+  void relative(const WallSurface &s, double tau, double t, const double *x, const double *v,
+                double *y, double *u) const;
+  // a surface has one or two branches (the two faces of a disk, the two sides of a tube)
+  int nbranches(const WallSurface &s) const;
+  void eval(const WallSurface &s, int b, const double *y, const double *u, double radius, double &f,
+            double &fp) const;
+  bool valid(const WallSurface &s, int b, const double *y, double radius, bool at_once) const;
   bool polynomial(const WallSurface &s) const;
   double contact(const WallSurface &s, double t, double tend, const double *x, const double *v,
                  double radius, bool &recheck) const;
-  void gap_rate(const WallSurface &s, double tau, double t, const double *x, const double *v,
-                double radius, double &f, double &fp) const;
+  double search(const WallSurface &s, int b, double a, double end, double t, const double *x,
+                const double *v, double radius, bool &recheck) const;
   void note_violation(int i, int s, double depth, const double *x);
 };
 

@@ -182,6 +182,44 @@ TEST_F(WallTest, CylinderAndDrumContainSpheres)
   }
 }
 
+// A closed can built from a tube and two disks (with a hole in the lid), turning and shaken
+// along its axis under gravity: the spheres stay inside, contacts reach sides, rims and faces.
+TEST_F(WallTest, CanOfTubeAndDisks)
+{
+  commands({"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+            "region b block -4 4 -4 4 -2 7", "create_box 1 b", "atom_modify sort 0 0.0"});
+  for (double z = 0.8; z < 3.5; z += 1.1)
+    for (double y = -1.1; y < 1.2; y += 1.1)
+      for (double x = -1.1; x < 1.2; x += 1.1)
+        if (x * x + y * y < 2.3)
+          command(fmt::format("create_atoms 1 single {} {} {} units box", x, y, z));
+  commands({"set type 1 diameter 1.0", "set type 1 density 1.9", "variable vx atom sin(id*12.9898)",
+            "variable vy atom cos(id*78.233)", "variable vz atom sin(id*37.719+1.0)",
+            "velocity all set v_vx v_vy v_vz", "pair_style hardsphere", "pair_coeff 1 1 0.8 0.5",
+            "fix hs all nve/hardsphere gravity 0 0 -1 vmin 1e-4 tc 1e-3",
+            "fix side all wall/hardsphere 0.9 0.5 tube z 0 0 2.5 0 4 rotate 0.5 oscillate 0 0 1 "
+            "0.05 0.5",
+            "fix bottom all wall/hardsphere 0.9 0.5 disk 0 0 0 0 0 1 2.6 0 oscillate 0 0 1 0.05 "
+            "0.5",
+            "fix lid all wall/hardsphere 0.9 0.5 disk 0 0 4 0 0 1 2.6 0.3 oscillate 0 0 1 0.05 0.5",
+            "timestep 0.01"});
+  double worst = 1e300;
+  for (int r = 0; r < 10; r++) {
+    command("run 1000");
+    auto s = global_state(lmp);
+    const double dz = fixvec("side", 11);
+    for (int i = 0; i < static_cast<int>(lmp->atom->natoms); i++) {
+      const double rr = std::hypot(s[9 * i], s[9 * i + 1]);
+      worst = std::min({worst, 2.0 - rr, s[9 * i + 2] - dz - 0.5, 3.5 + dz - s[9 * i + 2]});
+    }
+    EXPECT_GT(min_pair_gap(), -1e-10);
+  }
+  EXPECT_GT(worst, -1e-10);
+  EXPECT_GT(fixvec("side", 2), 100.0);
+  EXPECT_GT(fixvec("bottom", 2), 100.0);
+  EXPECT_GT(fixvec("lid", 2), 0.0);
+}
+
 // Side walls translating inward compress a bed to a target size and stop there.
 TEST_F(WallTest, SideWallsCompressAndStop)
 {
@@ -352,8 +390,9 @@ TEST_F(WallTest, BadInput)
   };
   fresh();
   const std::string f = "fix w all wall/hardsphere ";
-  EXPECT_LMP_ERROR("Unknown fix wall/hardsphere primitive sphere",
-                   command(f + "0.9 0.9 sphere 0 0 0 1"));
+  EXPECT_LMP_ERROR(
+      "Unknown fix wall/hardsphere primitive sphere: use plane, box, cylinder, disk or tube",
+      command(f + "0.9 0.9 sphere 0 0 0 1"));
   EXPECT_LMP_ERROR("plane normal must not be zero", command(f + "0.9 0.9 plane 0 0 0 0 0 0"));
   EXPECT_LMP_ERROR("cylinder radius -1 must be > 0",
                    command(f + "0.9 0.9 cylinder z 0 0 -1 inside"));
@@ -370,7 +409,14 @@ TEST_F(WallTest, BadInput)
                    command(f + "0.9 0.9 plane 0 0 0 0 0 1 oscillate 0 0 1 1 0"));
   EXPECT_LMP_ERROR("Unknown fix wall/hardsphere keyword: wiggle",
                    command(f + "0.9 0.9 plane 0 0 0 0 0 1 wiggle z 1 1"));
-  EXPECT_LMP_ERROR("rotate applies to a plane or a cylinder",
+  EXPECT_LMP_ERROR("disk radius -1 must be > 0", command(f + "0.9 0.9 disk 0 0 0 0 0 1 -1 0"));
+  EXPECT_LMP_ERROR("disk hole radius 2 must be >= 0 and less than the radius 1",
+                   command(f + "0.9 0.9 disk 0 0 0 0 0 1 1 2"));
+  EXPECT_LMP_ERROR("disk normal must not be zero", command(f + "0.9 0.9 disk 0 0 0 0 0 0 1 0"));
+  EXPECT_LMP_ERROR("tube: lo = 2 must be less than hi = 1",
+                   command(f + "0.9 0.9 tube z 0 0 1 2 1"));
+  EXPECT_LMP_ERROR("tube radius 0 must be > 0", command(f + "0.9 0.9 tube z 0 0 0 0 1"));
+  EXPECT_LMP_ERROR("rotate applies to a plane, cylinder, disk or tube",
                    command(f + "0.9 0.9 box 0 1 0 1 0 1 rotate 1"));
   EXPECT_LMP_ERROR("box: ylo = 2 must be less than yhi = 1",
                    command(f + "0.9 0.9 box 0 1 2 1 0 1"));
@@ -385,6 +431,10 @@ TEST_F(WallTest, BadInput)
   fresh();
   commands({"fix hs all nve/hardsphere", f + "0.9 0.9 plane 0 0.2 0 0 1 0"});
   EXPECT_LMP_ERROR("atom 1 .* is behind fix w by 0.7", command("run 0"));
+  fresh();
+  commands({"fix hs all nve/hardsphere", f + "0.9 0.9 tube z 0 0 2 -1 4.5"});
+  EXPECT_LMP_ERROR("a disk or tube must stay inside the box in periodic dimension z",
+                   command("run 0"));
   fresh();
   commands({"fix hs all nve/hardsphere", f + "0.9 0.9 plane 0 0.2 0 0 1 0", "unfix hs",
             "fix hs all nve/hardsphere overlap warn"});

@@ -475,3 +475,249 @@ TEST(WallContainers, HoldSpheresFor1e6Steps)
     EXPECT_EQ(box.nviolations + side.nviolations, 0) << "scene " << scene;
   }
 }
+
+namespace {
+
+WallSurface disk(double rout, double rin)
+{
+  WallSurface s;
+  s.kind = WallSurface::DISK;
+  s.radius = rout;
+  s.rin = rin;
+  return s;
+}
+
+WallSurface rim(double a, double z = 0.0)
+{
+  WallSurface s;
+  s.kind = WallSurface::RIM;
+  s.radius = a;
+  s.p[2] = z;
+  return s;
+}
+
+// a single sphere of radius R at x with velocity v, free flight (no gravity) for T
+std::vector<RecordingWall::Hit> fly(RecordingWall &wall, const double *x, const double *v, double R,
+                                    double T, const double *g = nullptr, double *xend = nullptr,
+                                    double *vend = nullptr)
+{
+  EventEngine eng;
+  one_ball(eng, 0.0, R);
+  for (int k = 0; k < 3; k++) {
+    eng.x[k] = x[k];
+    eng.v[k] = v[k];
+  }
+  eng.add_source(&wall);
+  const int n = 20;
+  for (int s = 0; s < n; s++) eng.step(T / n, g, s * T / n);
+  if (xend)
+    for (int k = 0; k < 3; k++) xend[k] = eng.x[k];
+  if (vend)
+    for (int k = 0; k < 3; k++) vend[k] = eng.v[k];
+  return wall.hits;
+}
+
+}    // namespace
+
+// A disk with a hole: spheres over the annulus bounce off either face at the closed-form
+// time; spheres over the hole or beyond the edge pass; a sphere grazing the edge bounces off
+// the rim as off a point.
+TEST(WallDisk, FacesHoleAndRim)
+{
+  const double R = 0.5, Rout = 3.0, Rin = 1.2;
+  auto make = [&](RecordingWall &w) {
+    w.surfaces = {disk(Rout, Rin), rim(Rout), rim(Rin)};
+    w.rest = 0.0;
+  };
+  {
+    // from above, over the annulus, under gravity: lands after sqrt(2 h / g)
+    RecordingWall w;
+    make(w);
+    const double x[3] = {2.0, 0.3, R + 1.0}, v[3] = {0, 0, 0}, g[3] = {0, 0, -1};
+    auto hits = fly(w, x, v, R, 2.0, g);
+    ASSERT_GE(hits.size(), 1u);
+    EXPECT_NEAR(hits[0].t, std::sqrt(2.0), 1e-14);
+    EXPECT_NEAR(hits[0].v_out[2], std::sqrt(2.0), 1e-14);
+  }
+  {
+    // from below, moving up: touches the lower face at z = -R
+    RecordingWall w;
+    make(w);
+    const double x[3] = {0.0, -2.1, -R - 0.7}, v[3] = {0.1, 0, 2.0};
+    auto hits = fly(w, x, v, R, 1.0);
+    ASSERT_EQ(hits.size(), 1u);
+    EXPECT_NEAR(hits[0].t, 0.35, 1e-14);
+    EXPECT_NEAR(hits[0].v_out[2], -2.0, 1e-14);
+  }
+  {
+    // through the hole and past the outer edge: no contact at all
+    RecordingWall w1, w2;
+    make(w1);
+    make(w2);
+    const double x1[3] = {0.2, 0.1, 2.0}, x2[3] = {Rout + R + 0.01, 0.0, 2.0}, v[3] = {0, 0, -2.0};
+    double xe[3];
+    EXPECT_EQ(fly(w1, x1, v, R, 3.0, nullptr, xe).size(), 0u);
+    EXPECT_NEAR(xe[2], -4.0, 1e-12);
+    EXPECT_EQ(fly(w2, x2, v, R, 3.0).size(), 0u);
+  }
+  {
+    // grazing the outer edge: contact with the rim when the centre is R from the circle
+    RecordingWall w;
+    make(w);
+    const double off = 0.3 * R, z0 = 2.0, speed = 2.0;
+    const double x[3] = {Rout + off, 0.0, z0}, v[3] = {0, 0, -speed};
+    auto hits = fly(w, x, v, R, 2.0);
+    ASSERT_GE(hits.size(), 1u);
+    const double zc = std::sqrt(R * R - off * off);
+    EXPECT_NEAR(hits[0].t, (z0 - zc) / speed, 1e-12);
+    // elastic reflection about the rim normal n = (-off, 0, -zc) / R
+    const double n[3] = {-off / R, 0.0, -zc / R};
+    const double vn = dot3(v, n);
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(hits[0].v_out[k], v[k] - 2.0 * vn * n[k], 1e-12);
+  }
+}
+
+// A finite open tube: contacts on the inner and outer sides at closed-form times, free passage
+// out of its ends, and the rim of an end met head-on.
+TEST(WallTube, SidesEndsAndRim)
+{
+  const double R = 0.5, Rc = 2.0, Lt = 4.0;
+  auto make = [&](RecordingWall &w) {
+    WallSurface t;
+    t.kind = WallSurface::TUBE;
+    t.radius = Rc;
+    t.length = Lt;
+    w.surfaces = {t, rim(Rc, 0.0), rim(Rc, Lt)};
+    w.rest = 0.0;
+  };
+  {
+    RecordingWall w;
+    make(w);
+    const double x[3] = {0.0, 0.0, 2.0}, v[3] = {1.5, 0.0, 0.0};
+    auto hits = fly(w, x, v, R, 1.5);
+    ASSERT_GE(hits.size(), 1u);
+    EXPECT_NEAR(hits[0].t, (Rc - R) / 1.5, 1e-14);
+    EXPECT_NEAR(hits[0].v_out[0], -1.5, 1e-14);
+  }
+  {
+    RecordingWall w;
+    make(w);
+    const double x[3] = {0.0, 5.0, 1.0}, v[3] = {0.0, -2.0, 0.0};
+    auto hits = fly(w, x, v, R, 1.5);
+    ASSERT_GE(hits.size(), 1u);
+    EXPECT_NEAR(hits[0].t, (5.0 - Rc - R) / 2.0, 1e-14);
+    EXPECT_NEAR(hits[0].v_out[1], 2.0, 1e-14);
+  }
+  {
+    // along the axis out of the open end, then sideways beyond it: no contact
+    RecordingWall w;
+    make(w);
+    const double x[3] = {0.0, 0.0, 3.0}, v[3] = {1.0, 0.0, 2.0};
+    auto hits = fly(w, x, v, R, 3.0);
+    EXPECT_EQ(hits.size(), 0u);
+  }
+  {
+    // head-on onto the rim of the upper end, centre on the tube wall's radius
+    RecordingWall w;
+    make(w);
+    const double x[3] = {0.0, Rc, Lt + 2.0}, v[3] = {0.0, 0.0, -1.0};
+    auto hits = fly(w, x, v, R, 3.0);
+    ASSERT_GE(hits.size(), 1u);
+    EXPECT_NEAR(hits[0].t, 2.0 - R, 1e-12);
+    EXPECT_NEAR(hits[0].v_out[2], 1.0, 1e-12);
+    EXPECT_NEAR(hits[0].v_out[1], 0.0, 1e-12);
+  }
+}
+
+// A closed can (a tube capped by two disks) shaken sideways under gravity keeps its spheres.
+TEST(WallContainers, CappedTubeHoldsSpheres)
+{
+  EventEngine eng;
+  std::vector<double> pos;
+  for (double z = 0.8; z < 3.5; z += 1.1)
+    for (double y = -1.1; y < 1.2; y += 1.1)
+      for (double x = -1.1; x < 1.2; x += 1.1)
+        if (x * x + y * y < 1.5 * 1.5) pos.insert(pos.end(), {x, y, z});
+  const int n = static_cast<int>(pos.size() / 3);
+  eng.resize(n);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int i = 0; i < n; i++) {
+    for (int d = 0; d < 3; d++) {
+      eng.x[3 * i + d] = pos[3 * i + d];
+      eng.v[3 * i + d] = uni(rng);
+      eng.w[3 * i + d] = 0.0;
+    }
+    eng.radius[i] = 0.5;
+    eng.mass[i] = 1.0;
+    eng.type[i] = 1;
+  }
+  const double lo[3] = {-5, -5, -5}, hi[3] = {5, 5, 6};
+  const bool per[3] = {false, false, false};
+  eng.set_box(lo, hi, per);
+  CoeffTable coeffs;
+  coeffs.resize(1);
+  coeffs.en[3] = 0.8;
+  eng.set_coeffs(&coeffs);
+  EngineParams p;
+  p.vmin = 1e-4;
+  p.tc = 1e-3;
+  eng.set_params(p);
+  Wall can;
+  WallSurface tube;
+  tube.kind = WallSurface::TUBE;
+  tube.radius = 2.5;
+  tube.length = 4.0;
+  WallSurface bottom = disk(2.6, 0.0), top = disk(2.6, 0.0);
+  top.p[2] = 4.0;
+  can.surfaces = {tube, rim(2.5, 0.0), rim(2.5, 4.0), bottom, rim(2.6, 0.0), top, rim(2.6, 4.0)};
+  can.motion.kind = WallMotion::OSCILLATE;
+  can.motion.axis[0] = 1.0;
+  can.motion.omega = 2.0 * M_PI;
+  can.motion.amplitude = 2.0 / (can.motion.omega * can.motion.omega);
+  can.en = 0.8;
+  eng.add_source(&can);
+  const double g[3] = {0.0, 0.0, -1.0};
+  double t = 0.0, worst = 1e300;
+  int64_t events = 0;
+  for (int s = 0; s < 100000; s++) {
+    const StepStats st = eng.step(0.01, g, t);
+    ASSERT_FALSE(st.aborted) << "step " << s;
+    events += st.source_events;
+    t += 0.01;
+    if (s % 100 != 99) continue;
+    double d[3];
+    can.displacement(t, d);
+    for (int i = 0; i < n; i++) {
+      const double xr = eng.x[3 * i] - d[0], yr = eng.x[3 * i + 1] - d[1], zr = eng.x[3 * i + 2];
+      worst = std::min({worst, 2.5 - 0.5 - std::sqrt(xr * xr + yr * yr), zr - 0.5, 4.0 - 0.5 - zr});
+    }
+  }
+  EXPECT_GT(worst, -1e-10);
+  EXPECT_GT(events, 10000);
+  EXPECT_EQ(can.nviolations, 0);
+}
+
+// A sphere resting in a hole smaller than itself, on the axis, under gravity: it sits on the
+// rim (no stall at the non-smooth axis of the rim's gap, no fall through).
+TEST(WallDisk, SphereRestsInSmallHole)
+{
+  const double R = 0.5, a = 0.3;
+  EventEngine eng;
+  const double zc = std::sqrt(R * R - a * a);
+  one_ball(eng, zc + 0.2, R);
+  Wall w;
+  w.surfaces = {disk(2.0, a), rim(2.0), rim(a)};
+  w.en = 0.5;
+  eng.add_source(&w);
+  const double g[3] = {0.0, 0.0, -1.0};
+  double t = 0.0;
+  for (int s = 0; s < 20000; s++) {
+    const StepStats st = eng.step(0.01, g, t);
+    ASSERT_FALSE(st.aborted);
+    t += 0.01;
+  }
+  EXPECT_NEAR(eng.x[2], zc, 1e-3);
+  EXPECT_GE(eng.x[2], zc - 1e-9);
+  EXPECT_NEAR(eng.x[0], 0.0, 1e-9);
+}
