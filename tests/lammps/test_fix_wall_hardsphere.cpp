@@ -390,38 +390,32 @@ TEST_F(WallTest, BadInput)
   };
   fresh();
   const std::string f = "fix w all wall/hardsphere ";
-  EXPECT_LMP_ERROR(
-      "Unknown fix wall/hardsphere primitive sphere: use plane, box, cylinder, disk or tube",
-      command(f + "0.9 0.9 sphere 0 0 0 1"));
-  EXPECT_LMP_ERROR("plane normal must not be zero", command(f + "0.9 0.9 plane 0 0 0 0 0 0"));
-  EXPECT_LMP_ERROR("cylinder radius -1 must be > 0",
-                   command(f + "0.9 0.9 cylinder z 0 0 -1 inside"));
-  EXPECT_LMP_ERROR("cylinder axis w must be x, y or z",
-                   command(f + "0.9 0.9 cylinder w 0 0 1 inside"));
-  EXPECT_LMP_ERROR("cylinder side middle must be inside or outside",
-                   command(f + "0.9 0.9 cylinder z 0 0 1 middle"));
-  EXPECT_LMP_ERROR("e_n = 1.5 must be between 0 and 1", command(f + "1.5 0.9 plane 0 0 0 0 0 1"));
-  EXPECT_LMP_ERROR("e_t = -2 must be between -1 and 1", command(f + "0.5 -2 plane 0 0 0 0 0 1"));
-  EXPECT_LMP_ERROR("translate and oscillate conflict",
-                   command(f + "0.9 0.9 plane 0 0 0 0 0 1 translate 1 0 0 oscillate 0 0 1 1 1"));
-  EXPECT_LMP_ERROR("stop requires translate", command(f + "0.9 0.9 plane 0 0 0 0 0 1 stop time 1"));
-  EXPECT_LMP_ERROR("oscillate period 0 must be > 0",
-                   command(f + "0.9 0.9 plane 0 0 0 0 0 1 oscillate 0 0 1 1 0"));
-  EXPECT_LMP_ERROR("Unknown fix wall/hardsphere keyword: wiggle",
-                   command(f + "0.9 0.9 plane 0 0 0 0 0 1 wiggle z 1 1"));
-  EXPECT_LMP_ERROR("disk radius -1 must be > 0", command(f + "0.9 0.9 disk 0 0 0 0 0 1 -1 0"));
-  EXPECT_LMP_ERROR("disk hole radius 2 must be >= 0 and less than the radius 1",
-                   command(f + "0.9 0.9 disk 0 0 0 0 0 1 1 2"));
-  EXPECT_LMP_ERROR("disk normal must not be zero", command(f + "0.9 0.9 disk 0 0 0 0 0 0 1 0"));
-  EXPECT_LMP_ERROR("tube: lo = 2 must be less than hi = 1",
-                   command(f + "0.9 0.9 tube z 0 0 1 2 1"));
-  EXPECT_LMP_ERROR("tube radius 0 must be > 0", command(f + "0.9 0.9 tube z 0 0 0 0 1"));
-  EXPECT_LMP_ERROR("rotate applies to a plane, cylinder, disk or tube",
-                   command(f + "0.9 0.9 box 0 1 0 1 0 1 rotate 1"));
-  EXPECT_LMP_ERROR("box: ylo = 2 must be less than yhi = 1",
-                   command(f + "0.9 0.9 box 0 1 2 1 0 1"));
-  EXPECT_LMP_ERROR("Illegal fix wall/hardsphere plane command: missing argument",
-                   command(f + "0.9 0.9 plane 0 0 0 0 1"));
+  // parse errors: the expected message and the arguments after the style name
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"Unknown fix wall/hardsphere primitive sphere: use plane, box, cylinder, disk or tube",
+       "0.9 0.9 sphere 0 0 0 1"},
+      {"plane normal must not be zero", "0.9 0.9 plane 0 0 0 0 0 0"},
+      {"cylinder radius -1 must be > 0", "0.9 0.9 cylinder z 0 0 -1 inside"},
+      {"cylinder axis w must be x, y or z", "0.9 0.9 cylinder w 0 0 1 inside"},
+      {"cylinder side middle must be inside or outside", "0.9 0.9 cylinder z 0 0 1 middle"},
+      {"e_n = 1.5 must be between 0 and 1", "1.5 0.9 plane 0 0 0 0 0 1"},
+      {"e_t = -2 must be between -1 and 1", "0.5 -2 plane 0 0 0 0 0 1"},
+      {"translate and oscillate conflict",
+       "0.9 0.9 plane 0 0 0 0 0 1 translate 1 0 0 oscillate 0 0 1 1 1"},
+      {"stop requires translate", "0.9 0.9 plane 0 0 0 0 0 1 stop time 1"},
+      {"oscillate period 0 must be > 0", "0.9 0.9 plane 0 0 0 0 0 1 oscillate 0 0 1 1 0"},
+      {"Unknown fix wall/hardsphere keyword: wiggle", "0.9 0.9 plane 0 0 0 0 0 1 wiggle z 1 1"},
+      {"disk radius -1 must be > 0", "0.9 0.9 disk 0 0 0 0 0 1 -1 0"},
+      {"disk hole radius 2 must be >= 0 and less than the radius 1",
+       "0.9 0.9 disk 0 0 0 0 0 1 1 2"},
+      {"disk normal must not be zero", "0.9 0.9 disk 0 0 0 0 0 0 1 0"},
+      {"tube: lo = 2 must be less than hi = 1", "0.9 0.9 tube z 0 0 1 2 1"},
+      {"tube radius 0 must be > 0", "0.9 0.9 tube z 0 0 0 0 1"},
+      {"rotate applies to a plane, cylinder, disk or tube", "0.9 0.9 box 0 1 0 1 0 1 rotate 1"},
+      {"box: ylo = 2 must be less than yhi = 1", "0.9 0.9 box 0 1 2 1 0 1"},
+      {"Illegal fix wall/hardsphere plane command: missing argument", "0.9 0.9 plane 0 0 0 0 1"},
+  };
+  for (const auto &b : bad) EXPECT_LMP_ERROR(b.first, command(f + b.second));
   // at run time
   command(f + "0.9 0.9 plane 0 -2 0 0 1 0");
   EXPECT_LMP_ERROR("requires fix nve/hardsphere", command("run 0"));
