@@ -16,7 +16,6 @@ static constexpr double MAX_CELLS = 1 << 24;
 void CellGrid::build(const double *lo, const double *hi, const bool *periodic, double cell,
                      const double *x, int n)
 {
-  x_ = x;
   double total = 1.0;
   for (int d = 0; d < 3; d++) {
     lo_[d] = lo[d];
@@ -36,15 +35,27 @@ void CellGrid::build(const double *lo, const double *hi, const bool *periodic, d
     }
   }
   for (int d = 0; d < 3; d++) width_[d] = (len_[d] > 0.0 ? len_[d] : cell) / ncell_[d];
-  head_.assign(static_cast<size_t>(total), -1);
-  next_.assign(n, -1);
-  // insert in reverse so that each cell lists its points in increasing index order
-  for (int i = n - 1; i >= 0; i--) {
+  // counting sort of the points by cell, stable (increasing index within a cell)
+  const int ncells = static_cast<int>(total);
+  std::vector<int> cell_of(n);
+  start_.assign(ncells + 1, 0);
+  for (int i = 0; i < n; i++) {
     const int c =
         (cell_coord(x[3 * i + 2], 2) * ncell_[1] + cell_coord(x[3 * i + 1], 1)) * ncell_[0] +
         cell_coord(x[3 * i], 0);
-    next_[i] = head_[c];
-    head_[c] = i;
+    cell_of[i] = c;
+    start_[c + 1]++;
+  }
+  for (int c = 0; c < ncells; c++) start_[c + 1] += start_[c];
+  index_.resize(n);
+  xs_.resize(3 * static_cast<size_t>(n));
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (int i = 0; i < n; i++) {
+    const int k = fill[cell_of[i]]++;
+    index_[k] = i;
+    xs_[3 * k] = x[3 * i];
+    xs_[3 * k + 1] = x[3 * i + 1];
+    xs_[3 * k + 2] = x[3 * i + 2];
   }
 }
 

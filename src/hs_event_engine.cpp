@@ -15,6 +15,7 @@
 
 namespace HardSphere {
 
+
 bool CoeffTable::any_rough() const
 {
   for (int i = 1; i <= ntypes; i++)
@@ -83,8 +84,9 @@ void EventEngine::build_pairs()
   double bsum = 0.0;
   for (int i = 0; i < n; i++) bsum += budget_[i];
   const double bmean = n ? bsum / n : 0.0;
-  // cells wide enough that most queries (radius R_i + R_max + 2 b_i) span 3 cells per dimension
-  grid_.build(glo, ghi, periodic_, 2.0 * rmax_ + 2.0 * std::min(bmax_, 3.0 * bmean), x0_.data(), n);
+  // cells somewhat wider than a typical query radius R_i + R_max + 2 b_i: queries then visit
+  // 2 to 3 cells per dimension (measured optimum on the elastic-fluid benchmark)
+  grid_.build(glo, ghi, periodic_, 1.3 * (2.0 * rmax_ + 2.0 * bmean), x0_.data(), n);
 
   pairs_.clear();
   for (int i = 0; i < n; i++) {
