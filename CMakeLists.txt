@@ -37,6 +37,7 @@ add_library(hskernels STATIC
   src/hs_collision.cpp
   src/hs_contact.cpp
   src/hs_event_engine.cpp
+  src/hs_psi6.cpp
   src/hs_root.cpp
   src/hs_wall.cpp
   src/hs_wall_motion.cpp)
