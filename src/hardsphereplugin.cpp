@@ -8,6 +8,7 @@
 #include "lammpsplugin.h"
 #include "version.h"
 
+#include "compute_psi6_atom.h"
 #include "fix_nve_hardsphere.h"
 #include "fix_wall_hardsphere.h"
 #include "pair_hardsphere.h"
@@ -22,6 +23,11 @@ static Pair *pair_hardsphere_creator(LAMMPS *lmp)
 static Fix *fix_nve_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixNVEHardsphere(lmp, argc, argv);
+}
+
+static Compute *compute_psi6_atom_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputePsi6Atom(lmp, argc, argv);
 }
 
 static Fix *fix_wall_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
@@ -53,5 +59,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "wall/hardsphere";
   plugin.info = "hard walls for fix nve/hardsphere: planes, boxes, cylinders (HARDSPHERE)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_wall_hardsphere_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "psi6/atom";
+  plugin.info = "bond-orientational order psi6 and grain boundaries (HARDSPHERE)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_psi6_atom_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -24,11 +24,11 @@
 namespace HardSphere {
 
 struct Psi6Options {
-  int k = 6;                  // neighbours per particle (when cutoff == 0)
-  double cutoff = 0.0;        // > 0: all neighbours within this in-plane distance instead
+  int k = 6;              // neighbours per particle (when cutoff == 0)
+  double cutoff = 0.0;    // > 0: all neighbours within this in-plane distance instead
   double lo[2] = {0, 0}, hi[2] = {1, 1};    // extent of the plane (the box for periodic axes)
   bool periodic[2] = {false, false};
-  double threshold = 0.7;     // grain boundary: |psi6| < threshold
+  double threshold = 0.7;    // grain boundary: |psi6| < threshold
 };
 
 struct Psi6Result {
