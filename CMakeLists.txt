@@ -3,7 +3,7 @@
 # Configure against LAMMPS 4 Feb 2025 (built with PLUGIN) and its matching src/ tree:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=<lammps-prefix> -DLAMMPS_SOURCE_DIR=<lammps>/src
 # tools/bootstrap.sh builds such a LAMMPS; tools/build.sh configures and builds against it.
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.18)
 project(hardsphere VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -37,11 +37,17 @@ add_library(hskernels STATIC
   src/hs_collision.cpp
   src/hs_contact.cpp
   src/hs_event_engine.cpp
+  src/hs_msd.cpp
   src/hs_psi6.cpp
   src/hs_root.cpp
   src/hs_wall.cpp
   src/hs_wall_motion.cpp)
 target_include_directories(hskernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# FFTW3 (double precision) for the all-origins MSD, the same library LAMMPS's KSPACE uses
+find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
+find_library(FFTW3_LIBRARY fftw3 REQUIRED)
+target_include_directories(hskernels PRIVATE ${FFTW3_INCLUDE_DIR})
+target_link_libraries(hskernels PUBLIC ${FFTW3_LIBRARY})
 target_compile_options(hskernels PRIVATE -Wall -Wextra)
 
 # The plugin: LAMMPS symbols come from the host lmp (or liblammps) that loads it.
