@@ -9,6 +9,7 @@
 #include "version.h"
 
 #include "compute_psi6_atom.h"
+#include "fix_msd_origins.h"
 #include "fix_nve_hardsphere.h"
 #include "fix_wall_hardsphere.h"
 #include "pair_hardsphere.h"
@@ -23,6 +24,11 @@ static Pair *pair_hardsphere_creator(LAMMPS *lmp)
 static Fix *fix_nve_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixNVEHardsphere(lmp, argc, argv);
+}
+
+static Fix *fix_msd_origins_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixMSDOrigins(lmp, argc, argv);
 }
 
 static Compute *compute_psi6_atom_creator(LAMMPS *lmp, int argc, char **argv)
@@ -59,6 +65,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "wall/hardsphere";
   plugin.info = "hard walls for fix nve/hardsphere: planes, boxes, cylinders (HARDSPHERE)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_wall_hardsphere_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "msd/origins";
+  plugin.info = "MSD over all time origins, non-Gaussian parameter (HARDSPHERE)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_msd_origins_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "compute";

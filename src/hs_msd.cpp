@@ -10,8 +10,12 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 
 namespace HardSphere {
+
+static constexpr int MAX_DIRECT = 256;         // lags summed directly at most
+static constexpr double DIRECT_TOL = 1e-10;    // relative round-off bound wanted from the FFT
 
 double alpha2_of(double msd, double m4, int dim)
 {
@@ -45,12 +49,9 @@ MsdResult msd_direct(const double *pos, int nframes, int n, int dim, const std::
     for (int k = 0; k + m < nframes; k++)
       for (int i = 0; i < n; i++) {
         double d2 = 0.0;
-        for (int a = 0; a < dim; a++) {
-          // relative to the particle's first frame, as msd_fft does
-          const double u = pos[((size_t) (k + m) * n + i) * dim + a] - pos[(size_t) i * dim + a];
-          const double v = pos[((size_t) k * n + i) * dim + a] - pos[(size_t) i * dim + a];
-          d2 += (u - v) * (u - v);
-        }
+        const double *u = &pos[((size_t) (k + m) * n + i) * dim];
+        const double *v = &pos[((size_t) k * n + i) * dim];
+        for (int a = 0; a < dim; a++) d2 += (u[a] - v[a]) * (u[a] - v[a]);
         s2 += d2;
         s4 += d2 * d2;
       }
@@ -64,48 +65,48 @@ MsdResult msd_direct(const double *pos, int nframes, int n, int dim, const std::
 
 namespace {
 
-// real-to-complex transforms of zero-padded series of length L
-struct Fft {
-  int N, L;
-  double *in;
-  fftw_complex *out;
-  fftw_plan fwd, bwd;
-  explicit Fft(int n) : N(n), L(1)
-  {
-    while (L < 2 * N) L <<= 1;
-    in = fftw_alloc_real(L);
-    out = fftw_alloc_complex(L / 2 + 1);
-    fwd = fftw_plan_dft_r2c_1d(L, in, out, FFTW_ESTIMATE);
-    bwd = fftw_plan_dft_c2r_1d(L, out, in, FFTW_ESTIMATE);
-  }
-  ~Fft()
-  {
-    fftw_destroy_plan(fwd);
-    fftw_destroy_plan(bwd);
-    fftw_free(in);
-    fftw_free(out);
-  }
-  // spectrum of the series s (length N), zero-padded
-  void forward(const std::vector<double> &s, std::vector<std::complex<double>> &spec)
-  {
-    std::fill(in, in + L, 0.0);
-    std::copy(s.begin(), s.end(), in);
-    fftw_execute(fwd);
-    spec.resize(L / 2 + 1);
-    for (int q = 0; q <= L / 2; q++) spec[q] = {out[q][0], out[q][1]};
-  }
-  // C(m) = sum_k f(k) g(k + m) for m = 0 .. N-1, from the accumulated conj(F) G spectrum
-  void inverse(const std::vector<std::complex<double>> &spec, std::vector<double> &c)
-  {
-    for (int q = 0; q <= L / 2; q++) {
-      out[q][0] = spec[q].real();
-      out[q][1] = spec[q].imag();
+  // real-to-complex transforms of zero-padded series of length L
+  struct Fft {
+    int N, L;
+    double *in;
+    fftw_complex *out;
+    fftw_plan fwd, bwd;
+    explicit Fft(int n) : N(n), L(1)
+    {
+      while (L < 2 * N) L <<= 1;
+      in = fftw_alloc_real(L);
+      out = fftw_alloc_complex(L / 2 + 1);
+      fwd = fftw_plan_dft_r2c_1d(L, in, out, FFTW_ESTIMATE);
+      bwd = fftw_plan_dft_c2r_1d(L, out, in, FFTW_ESTIMATE);
     }
-    fftw_execute(bwd);
-    c.resize(N);
-    for (int m = 0; m < N; m++) c[m] = in[m] / L;
-  }
-};
+    ~Fft()
+    {
+      fftw_destroy_plan(fwd);
+      fftw_destroy_plan(bwd);
+      fftw_free(in);
+      fftw_free(out);
+    }
+    // spectrum of the series s (length N), zero-padded
+    void forward(const std::vector<double> &s, std::vector<std::complex<double>> &spec)
+    {
+      std::fill(in, in + L, 0.0);
+      std::copy(s.begin(), s.end(), in);
+      fftw_execute(fwd);
+      spec.resize(L / 2 + 1);
+      for (int q = 0; q <= L / 2; q++) spec[q] = {out[q][0], out[q][1]};
+    }
+    // C(m) = sum_k f(k) g(k + m) for m = 0 .. N-1, from the accumulated conj(F) G spectrum
+    void inverse(const std::vector<std::complex<double>> &spec, std::vector<double> &c)
+    {
+      for (int q = 0; q <= L / 2; q++) {
+        out[q][0] = spec[q].real();
+        out[q][1] = spec[q].imag();
+      }
+      fftw_execute(bwd);
+      c.resize(N);
+      for (int m = 0; m < N; m++) c[m] = in[m] / L;
+    }
+  };
 
 }    // namespace
 
@@ -125,13 +126,20 @@ MsdResult msd_fft(const double *pos, int nframes, int n, int dim)
   std::vector<std::complex<double>> X, Q, W, P;
   std::vector<std::vector<std::complex<double>>> Xa(dim);
   for (int i = 0; i < n; i++) {
+    // relative to the first frame, then centred on the track's mean: displacements do not
+    // change, and the FFT sums cancel least
+    for (int a = 0; a < dim; a++) {
+      double mean = 0.0;
+      for (int k = 0; k < N; k++) {
+        xa[a][k] = pos[((size_t) k * n + i) * dim + a] - pos[(size_t) i * dim + a];
+        mean += xa[a][k];
+      }
+      mean /= N;
+      for (int k = 0; k < N; k++) xa[a][k] -= mean;
+    }
     for (int k = 0; k < N; k++) {
       double qq = 0.0;
-      for (int a = 0; a < dim; a++) {
-        const double c = pos[((size_t) k * n + i) * dim + a] - pos[(size_t) i * dim + a];
-        xa[a][k] = c;
-        qq += c * c;
-      }
+      for (int a = 0; a < dim; a++) qq += xa[a][k] * xa[a][k];
       q[k] = qq;
     }
     // S1 terms: sum over origins of |r(k)|^2 + |r(k+m)|^2 and of |r|^4 likewise, by recursion
@@ -177,6 +185,10 @@ MsdResult msd_fft(const double *pos, int nframes, int n, int dim)
   fft.inverse(A_pp, Cpp);
   fft.inverse(A_xw, Cxw);
   fft.inverse(A_wx, Cwx);
+  // Lags where the FFT sums cancel badly (short lags of particles that travel far: terms of
+  // order |r|^4 for a fourth moment much smaller) are summed directly instead, up to a limit.
+  const double eps = std::numeric_limits<double>::epsilon();
+  int ndirect = 0;
   for (int m = 0; m < N; m++) {
     const double count = static_cast<double>(N - m) * n;
     // |u - v|^2 = |u|^2 + |v|^2 - 2 u.v
@@ -184,6 +196,21 @@ MsdResult msd_fft(const double *pos, int nframes, int n, int dim)
     // |u - v|^4 = |u|^4 + |v|^4 + 4 (u.v)^2 + 2 |u|^2 |v|^2 - 4 |u|^2 (u.v) - 4 |v|^2 (u.v)
     // with u = r(k+m), v = r(k): |u|^2 (u.v) = sum_a w_a(k+m) x_a(k) -> Cxw
     const double s4 = (s1_4[m] + 4.0 * Cpp[m] + 2.0 * Cqq[m] - 4.0 * Cxw[m] - 4.0 * Cwx[m]) / count;
+    const double size4 = (s1_4[m] + 4.0 * std::fabs(Cpp[m]) + 2.0 * std::fabs(Cqq[m]) +
+                          4.0 * std::fabs(Cxw[m]) + 4.0 * std::fabs(Cwx[m])) /
+        count;
+    const double size2 = (s1_2[m] + 2.0 * std::fabs(Cxx[m])) / count;
+    if (m > 0 && ndirect < MAX_DIRECT &&
+        (8.0 * eps * size4 > DIRECT_TOL * std::fabs(s4) ||
+         8.0 * eps * size2 > DIRECT_TOL * std::fabs(s2))) {
+      const MsdResult d = msd_direct(pos, nframes, n, dim, {m});
+      r.lag.push_back(m);
+      r.msd.push_back(d.msd[0]);
+      r.m4.push_back(d.m4[0]);
+      r.alpha2.push_back(d.alpha2[0]);
+      ndirect++;
+      continue;
+    }
     r.lag.push_back(m);
     r.msd.push_back(m == 0 ? 0.0 : s2);
     r.m4.push_back(m == 0 ? 0.0 : s4);

@@ -15,7 +15,9 @@
 // msd_fft computes every lag with FFTs (FFTW): the autocorrelation method of Calandrini et al.
 // (2011) for msd, extended to the fourth moment by expanding |u - v|^4 into correlations of
 // |r|^2, r_a, r_a r_b and |r|^2 r_a; the spectra are summed over particles before the inverse
-// transforms. Cost: O(n (d^2 + d) N log N); memory O(N) per transform. msd_direct sums the given
+// transforms. Cost: O(n (d^2 + d) N log N); memory O(N) per transform. Lags at which the FFT
+// sums would cancel to a relative round-off above 1e-10 (short lags of particles that travel
+// far) are summed directly instead, for at most 256 lags. msd_direct sums the given
 // lags directly, O(n N) per lag (the reference for tests, and cheap for a few log-spaced lags).
 
 #ifndef HS_MSD_H
@@ -26,8 +28,8 @@
 namespace HardSphere {
 
 struct MsdResult {
-  std::vector<int> lag;                 // in frames
-  std::vector<double> msd, m4, alpha2;  // per lag
+  std::vector<int> lag;                   // in frames
+  std::vector<double> msd, m4, alpha2;    // per lag
 };
 
 double alpha2_of(double msd, double m4, int dim);

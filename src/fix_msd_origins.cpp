@@ -1,0 +1,222 @@
+/* ----------------------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// fix msd/origins: samples unwrapped positions of a group every N steps and computes the
+// mean-squared displacement over all time origins, its fourth moment and the non-Gaussian
+// parameter alpha2 with the prefactor of the chosen dimension (kernel hs_msd.*).
+
+#include "fix_msd_origins.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "update.h"
+
+#include "hs_msd.h"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+static constexpr int NCOLS = 5;
+
+FixMSDOrigins::FixMSDOrigins(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), nframes_max(0), dim(3), axis(-1), per_decade(10), all_lags(false),
+    nsample_atoms(-1), nframes(0), full_warned(false), result_frames(-1)
+{
+  if (narg < 5) utils::missing_cmd_args(FLERR, "fix msd/origins", error);
+  nevery = utils::inumeric(FLERR, arg[3], false, lmp);
+  if (nevery < 1) error->all(FLERR, 3, "Fix msd/origins Nevery = {} must be >= 1", nevery);
+  nframes_max = utils::inumeric(FLERR, arg[4], false, lmp);
+  if (nframes_max < 2)
+    error->all(FLERR, 4, "Fix msd/origins Nframes = {} must be >= 2", nframes_max);
+  dim = domain->dimension;
+  int iarg = 5;
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix msd/origins " + kw, error);
+    const std::string val = arg[iarg + 1];
+    if (kw == "plane") {
+      // displacements in the plane normal to this axis (2d analysis of a monolayer)
+      if (val == "x")
+        axis = 0;
+      else if (val == "y")
+        axis = 1;
+      else if (val == "z")
+        axis = 2;
+      else
+        error->all(FLERR, iarg + 1, "Fix msd/origins plane {} must be x, y or z (its normal)", val);
+      dim = 2;
+    } else if (kw == "lags") {
+      if (val == "all")
+        all_lags = true;
+      else {
+        all_lags = false;
+        per_decade = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+        if (per_decade < 1)
+          error->all(FLERR, iarg + 1, "Fix msd/origins lags {} must be all or >= 1 per decade",
+                     val);
+      }
+    } else if (kw == "file") {
+      file = val;
+    } else
+      error->all(FLERR, iarg, "Unknown fix msd/origins keyword: {}", kw);
+    iarg += 2;
+  }
+  if (domain->dimension == 2 && axis >= 0 && axis != 2)
+    error->all(FLERR, "Fix msd/origins in 2d: the plane is xy (plane z)");
+
+  array_flag = 1;
+  size_array_cols = NCOLS;
+  size_array_rows = 1;
+  size_array_rows_variable = 1;
+  extarray = 0;
+  global_freq = nevery;
+}
+
+int FixMSDOrigins::setmask()
+{
+  return END_OF_STEP | POST_RUN;
+}
+
+void FixMSDOrigins::init()
+{
+  if (!atom->tag_enable) error->all(FLERR, "Fix msd/origins requires atom IDs");
+}
+
+void FixMSDOrigins::setup(int)
+{
+  if (nframes == 0) sample();
+}
+
+void FixMSDOrigins::end_of_step()
+{
+  sample();
+}
+
+// gather unwrapped positions of the group by atom ID onto rank 0
+void FixMSDOrigins::sample()
+{
+  const bigint count = group->count(igroup);
+  if (nsample_atoms >= 0 && count != nsample_atoms)
+    error->all(FLERR, "Fix msd/origins: the group changed from {} to {} atoms", nsample_atoms,
+               count);
+  nsample_atoms = count;
+  if (nframes >= nframes_max) {
+    if (!full_warned && comm->me == 0)
+      error->warning(FLERR,
+                     "Fix msd/origins {}: {} frames stored, the limit; later samples are "
+                     "not used (raise Nframes)",
+                     id, nframes);
+    full_warned = true;
+    return;
+  }
+  const int nlocal = atom->nlocal;
+  std::vector<double> send;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    double u[3];
+    domain->unmap(atom->x[i], atom->image[i], u);
+    send.insert(send.end(), {(double) atom->tag[i], u[0], u[1], u[2]});
+  }
+  int nsend = static_cast<int>(send.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Gather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  int ntot = 0;
+  if (comm->me == 0)
+    for (int p = 0; p < comm->nprocs; p++) {
+      displs[p] = ntot;
+      ntot += counts[p];
+    }
+  std::vector<double> recv(comm->me == 0 ? ntot : 0);
+  MPI_Gatherv(send.data(), nsend, MPI_DOUBLE, recv.data(), counts.data(), displs.data(), MPI_DOUBLE,
+              0, world);
+  if (comm->me == 0) {
+    const int n = ntot / 4;
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return recv[4 * a] < recv[4 * b];
+    });
+    for (int s = 0; s < n; s++) {
+      const double *r = &recv[4 * order[s] + 1];
+      if (dim == 3)
+        frames.insert(frames.end(), {r[0], r[1], r[2]});
+      else {
+        const int a = axis < 0 ? 2 : axis;
+        frames.push_back(r[(a + 1) % 3]);
+        frames.push_back(r[(a + 2) % 3]);
+      }
+    }
+  }
+  nframes++;
+}
+
+void FixMSDOrigins::analyse()
+{
+  if (result_frames == nframes) return;
+  result_frames = nframes;
+  result.clear();
+  const int n = static_cast<int>(nsample_atoms);
+  if (comm->me == 0 && nframes >= 1 && n > 0) {
+    HardSphere::MsdResult r;
+    if (all_lags)
+      r = HardSphere::msd_fft(frames.data(), nframes, n, dim);
+    else
+      r = HardSphere::msd_direct(frames.data(), nframes, n, dim,
+                                 HardSphere::log_lags(nframes, per_decade));
+    const double tstep = nevery * update->dt;
+    for (size_t q = 0; q < r.lag.size(); q++)
+      result.insert(result.end(),
+                    {(double) r.lag[q], r.lag[q] * tstep, r.msd[q], r.m4[q], r.alpha2[q]});
+  }
+  int nres = static_cast<int>(result.size());
+  MPI_Bcast(&nres, 1, MPI_INT, 0, world);
+  result.resize(nres);
+  MPI_Bcast(result.data(), nres, MPI_DOUBLE, 0, world);
+  size_array_rows = nres / NCOLS;
+}
+
+void FixMSDOrigins::write_file()
+{
+  if (file.empty() || comm->me != 0) return;
+  FILE *fp = fopen(file.c_str(), "w");
+  if (!fp)
+    error->one(FLERR, "Fix msd/origins: cannot open file {}: {}", file, utils::getsyserror());
+  fmt::print(fp, "# fix msd/origins {}: {} atoms, {} frames every {} steps, {}d\n", id,
+             nsample_atoms, nframes, nevery, dim);
+  fmt::print(fp, "# lag(frames) time msd <dr^4> alpha2\n");
+  for (size_t q = 0; q + NCOLS <= result.size(); q += NCOLS)
+    fmt::print(fp, "{:.0f} {:.10g} {:.10g} {:.10g} {:.10g}\n", result[q], result[q + 1],
+               result[q + 2], result[q + 3], result[q + 4]);
+  fclose(fp);
+}
+
+void FixMSDOrigins::post_run()
+{
+  analyse();
+  write_file();
+}
+
+/* ----------------------------------------------------------------------
+   row = lag index, columns: 1 lag in frames, 2 lag time, 3 msd, 4 <dr^4>, 5 alpha2
+------------------------------------------------------------------------- */
+
+double FixMSDOrigins::compute_array(int i, int j)
+{
+  analyse();
+  if (i < 0 || j < 0 || j >= NCOLS || (size_t) (i * NCOLS + j) >= result.size()) return 0.0;
+  return result[(size_t) i * NCOLS + j];
+}
+
+double FixMSDOrigins::memory_usage()
+{
+  return (double) frames.capacity() * sizeof(double);
+}
