@@ -40,6 +40,7 @@ add_library(hskernels STATIC
   src/hs_msd.cpp
   src/hs_psi6.cpp
   src/hs_root.cpp
+  src/hs_strings.cpp
   src/hs_wall.cpp
   src/hs_wall_motion.cpp)
 target_include_directories(hskernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
