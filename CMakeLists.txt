@@ -41,6 +41,7 @@ add_library(hskernels STATIC
   src/hs_psi6.cpp
   src/hs_root.cpp
   src/hs_strings.cpp
+  src/hs_trajectory.cpp
   src/hs_wall.cpp
   src/hs_wall_motion.cpp)
 target_include_directories(hskernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -66,6 +67,11 @@ target_compile_options(hardsphereplugin PRIVATE -Wall -Wextra -Wno-unused-parame
 set_target_properties(hardsphereplugin PROPERTIES PREFIX "" SUFFIX ".so"
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The offline analyser: the same analysis kernels on LAMMPS dumps and tracked-particle tables
+add_executable(hsanalyse src/hsanalyse.cpp)
+target_link_libraries(hsanalyse PRIVATE hskernels)
+target_compile_options(hsanalyse PRIVATE -Wall -Wextra)
+
 option(HARDSPHERE_TESTS "Build the tests" ON)
 if(HARDSPHERE_TESTS)
   enable_testing()
@@ -73,4 +79,5 @@ if(HARDSPHERE_TESTS)
 endif()
 
 install(TARGETS hardsphereplugin LIBRARY DESTINATION lib/lammps/plugins)
+install(TARGETS hsanalyse RUNTIME DESTINATION bin)
 install(DIRECTORY potentials/ DESTINATION share/hardsphere/potentials)

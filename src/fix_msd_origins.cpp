@@ -194,7 +194,7 @@ void FixMSDOrigins::write_file()
              nsample_atoms, nframes, nevery, dim);
   fmt::print(fp, "# lag(frames) time msd <dr^4> alpha2\n");
   for (size_t q = 0; q + NCOLS <= result.size(); q += NCOLS)
-    fmt::print(fp, "{:.0f} {:.10g} {:.10g} {:.10g} {:.10g}\n", result[q], result[q + 1],
+    fmt::print(fp, "{:.0f} {:.17g} {:.17g} {:.17g} {:.17g}\n", result[q], result[q + 1],
                result[q + 2], result[q + 3], result[q + 4]);
   fclose(fp);
 }

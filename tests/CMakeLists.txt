@@ -4,7 +4,7 @@ include(GoogleTest)
 # LAMMPS-free kernel tests
 add_executable(test_kernels unit/test_collision.cpp unit/test_contact.cpp unit/test_engine.cpp
   unit/test_wall.cpp unit/test_psi6.cpp unit/test_msd.cpp
-  unit/test_strings.cpp)
+  unit/test_strings.cpp unit/test_trajectory.cpp)
 target_link_libraries(test_kernels PRIVATE hskernels GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -42,3 +42,9 @@ add_test(NAME example_vibrated_ball
      /impacts in/ { n = \$2; per = \$5 }
      END { if (!found || (m - p) > 1e-4 || (p - m) > 1e-4 || n < per - 1 || n > per + 1) exit 1 }")
 set_tests_properties(example_vibrated_ball PROPERTIES LABELS examples TIMEOUT 300)
+
+# The LAMMPS styles and the offline analyser give the same numbers on the same trajectory
+add_test(NAME analyser_identical
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyser/check_identical.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> $<TARGET_FILE:hsanalyse> ${CMAKE_CURRENT_SOURCE_DIR}/analyser)
+set_tests_properties(analyser_identical PROPERTIES LABELS examples TIMEOUT 300)

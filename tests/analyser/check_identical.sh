@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Run tests/analyser/in.identical with LAMMPS, then hsanalyse on its dump, and require the
+# same psi6 (last frame) and the same MSD table. Usage: check_identical.sh <lmp> <plugin> <hsanalyse> <srcdir>
+set -euo pipefail
+lmp=$1 plugin=$2 ana=$3 src=$4
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+"$lmp" -in "$src/in.identical" -log none -var hsplugin "$plugin" > out.txt 2>&1 || { cat out.txt; exit 1; }
+read -r _ lmean lgb lngb < <(grep '^PSI6:' out.txt)
+"$ana" psi6 traj.dump > psi6.txt
+read -r _ _ amean agb _ angb < <(tail -n 1 psi6.txt)
+echo "LAMMPS psi6: mean $lmean gb $lgb n_gb $lngb; hsanalyse: mean $amean gb $agb n_gb $angb"
+[ "$lmean" = "$amean" ] && [ "$lgb" = "$agb" ] && [ "$lngb" = "$angb" ] || { echo "psi6 differs"; exit 1; }
+"$ana" msd traj.dump --plane z --lags all > msd.txt
+# compare msd, <dr^4>, alpha2 per lag (columns 3-5), relative 1e-12
+paste <(grep -v '^#' msd.lammps.txt) <(grep -v '^#' msd.txt) | awk '
+  function rel(a, b) { d = a - b; if (d < 0) d = -d; s = (a < 0 ? -a : a) + 1e-300; return d / s }
+  { n++; for (c = 3; c <= 5; c++) if (rel($c, $(c + 5)) > 1e-12) { print "lag " $1 " column " c ": " $c " vs " $(c + 5); bad = 1 } }
+  END { print n " lags compared"; if (n < 50 || bad) exit 1 }'
