@@ -11,6 +11,7 @@
 #include "compute_psi6_atom.h"
 #include "fix_msd_origins.h"
 #include "fix_nve_hardsphere.h"
+#include "fix_strings.h"
 #include "fix_wall_hardsphere.h"
 #include "pair_hardsphere.h"
 
@@ -29,6 +30,11 @@ static Fix *fix_nve_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *fix_msd_origins_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixMSDOrigins(lmp, argc, argv);
+}
+
+static Fix *fix_strings_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixStrings(lmp, argc, argv);
 }
 
 static Compute *compute_psi6_atom_creator(LAMMPS *lmp, int argc, char **argv)
@@ -70,6 +76,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "msd/origins";
   plugin.info = "MSD over all time origins, non-Gaussian parameter (HARDSPHERE)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_msd_origins_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "strings";
+  plugin.info = "Donati strings of mobile particles over a lag (HARDSPHERE)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_strings_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -12,6 +12,12 @@ read -r _ lmean lgb lngb < <(grep '^PSI6:' out.txt)
 read -r _ _ amean agb _ angb < <(tail -n 1 psi6.txt)
 echo "LAMMPS psi6: mean $lmean gb $lgb n_gb $lngb; hsanalyse: mean $amean gb $agb n_gb $angb"
 [ "$lmean" = "$amean" ] && [ "$lgb" = "$agb" ] && [ "$lngb" = "$angb" ] || { echo "psi6 differs"; exit 1; }
+# strings over the last 10 samples (fix strings) against the last origin of hsanalyse
+read -r _ l1 l2 l3 l4 l5 l6 l7 < <(grep '^STRINGS:' out.txt)
+"$ana" strings traj.dump --plane z --lag 20 --fraction 0.6 > strings.txt
+read -r _ _ a1 a2 a3 a4 a5 a6 a7 < <(tail -n 1 strings.txt)
+echo "LAMMPS strings: $l1 $l2 $l3 $l4 $l5 $l6 $l7; hsanalyse: $a1 $a2 $a3 $a4 $a5 $a6 $a7"
+[ "$l1 $l2 $l3 $l4 $l5 $l6 $l7" = "$a1 $a2 $a3 $a4 $a5 $a6 $a7" ] || { echo "strings differ"; exit 1; }
 "$ana" msd traj.dump --plane z --lags all > msd.txt
 # compare msd, <dr^4>, alpha2 per lag (columns 3-5), relative 1e-12
 paste <(grep -v '^#' msd.lammps.txt) <(grep -v '^#' msd.txt) | awk '

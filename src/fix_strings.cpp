@@ -1,0 +1,234 @@
+/* ----------------------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// fix strings: Donati strings of mobile particles over a lag t*, evaluated every N steps with
+// the origin sliding over the run (kernel hs_strings.*): per-atom string number, global counts
+// and mean lengths.
+
+#include "fix_strings.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "memory.h"
+#include "update.h"
+
+#include "hs_strings.h"
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), lag(0), dim(3), axis(-1), rstar(0.0), fraction(0.0), delta(0.0),
+    string_id(nullptr), nsamples(0)
+{
+  if (narg < 5) utils::missing_cmd_args(FLERR, "fix strings", error);
+  nevery = utils::inumeric(FLERR, arg[3], false, lmp);
+  if (nevery < 1) error->all(FLERR, 3, "Fix strings Nevery = {} must be >= 1", nevery);
+  lag = utils::inumeric(FLERR, arg[4], false, lmp);
+  if (lag < 1) error->all(FLERR, 4, "Fix strings lag = {} samples must be >= 1", lag);
+  dim = domain->dimension;
+  int iarg = 5;
+  while (iarg < narg) {
+    const std::string kw = arg[iarg];
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix strings " + kw, error);
+    if (kw == "rstar") {
+      rstar = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (rstar <= 0.0) error->all(FLERR, iarg + 1, "Fix strings rstar = {} must be > 0", rstar);
+    } else if (kw == "fraction") {
+      fraction = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (fraction <= 0.0 || fraction > 1.0)
+        error->all(FLERR, iarg + 1, "Fix strings fraction = {} must be in (0, 1]", fraction);
+    } else if (kw == "delta") {
+      delta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (delta <= 0.0) error->all(FLERR, iarg + 1, "Fix strings delta = {} must be > 0", delta);
+    } else if (kw == "plane") {
+      const std::string v = arg[iarg + 1];
+      if (v != "x" && v != "y" && v != "z")
+        error->all(FLERR, iarg + 1, "Fix strings plane {} must be x, y or z (its normal)", v);
+      axis = v[0] - 'x';
+      dim = 2;
+    } else
+      error->all(FLERR, iarg, "Unknown fix strings keyword: {}", kw);
+    iarg += 2;
+  }
+  if ((rstar > 0.0) == (fraction > 0.0))
+    error->all(FLERR, "Fix strings needs exactly one of rstar or fraction");
+  if (domain->dimension == 2 && axis >= 0 && axis != 2)
+    error->all(FLERR, "Fix strings in 2d: the plane is xy (plane z)");
+
+  peratom_flag = 1;
+  size_peratom_cols = 0;
+  peratom_freq = nevery;
+  vector_flag = 1;
+  size_vector = 7;
+  extvector = 0;
+  global_freq = nevery;
+  maxexchange = 1;
+  for (double &s : stats) s = 0.0;
+  FixStrings::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  for (int i = 0; i < atom->nlocal; i++) string_id[i] = 0.0;
+}
+
+FixStrings::~FixStrings()
+{
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(string_id);
+}
+
+int FixStrings::setmask()
+{
+  return END_OF_STEP;
+}
+
+void FixStrings::init()
+{
+  if (delta == 0.0) {
+    // 0.6 of the largest diameter in the group
+    double dmax = 0.0;
+    if (atom->radius_flag)
+      for (int i = 0; i < atom->nlocal; i++)
+        if (atom->mask[i] & groupbit) dmax = std::max(dmax, 2.0 * atom->radius[i]);
+    double all;
+    MPI_Allreduce(&dmax, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (all == 0.0) error->all(FLERR, "Fix strings: no atom radius to set delta from: give delta");
+    delta = 0.6 * all;
+  }
+}
+
+void FixStrings::setup(int)
+{
+  if (nsamples == 0) sample();
+}
+
+void FixStrings::end_of_step()
+{
+  sample();
+}
+
+void FixStrings::sample()
+{
+  // gather unwrapped positions by atom ID on every rank
+  const int nlocal = atom->nlocal;
+  std::vector<double> send;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    double u[3];
+    domain->unmap(atom->x[i], atom->image[i], u);
+    send.insert(send.end(), {(double) atom->tag[i], u[0], u[1], u[2]});
+  }
+  int nsend = static_cast<int>(send.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Allgather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int ntot = 0;
+  for (int p = 0; p < comm->nprocs; p++) {
+    displs[p] = ntot;
+    ntot += counts[p];
+  }
+  std::vector<double> recv(ntot);
+  MPI_Allgatherv(send.data(), nsend, MPI_DOUBLE, recv.data(), counts.data(), displs.data(),
+                 MPI_DOUBLE, world);
+  const int n = ntot / 4;
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return recv[4 * a] < recv[4 * b];
+  });
+  std::vector<tagint> t(n);
+  std::vector<double> pos(static_cast<size_t>(n) * dim);
+  const int a0 = axis < 0 ? 2 : axis;
+  for (int s = 0; s < n; s++) {
+    const double *r = &recv[4 * order[s]];
+    t[s] = static_cast<tagint>(r[0]);
+    if (dim == 3)
+      for (int a = 0; a < 3; a++) pos[3 * s + a] = r[1 + a];
+    else {
+      pos[2 * s] = r[1 + (a0 + 1) % 3];
+      pos[2 * s + 1] = r[1 + (a0 + 2) % 3];
+    }
+  }
+  if (nsamples > 0 && t != tags)
+    error->all(FLERR, "Fix strings: the atoms of the group changed between samples");
+  tags = t;
+  ring.push_back(pos);
+  if (static_cast<int>(ring.size()) > lag + 1) ring.erase(ring.begin());
+  nsamples++;
+  for (int i = 0; i < nlocal; i++) string_id[i] = 0.0;
+  if (static_cast<int>(ring.size()) < lag + 1) return;
+
+  const std::vector<double> &x0 = ring.front(), &x1 = ring.back();
+  std::vector<double> dr(x0.size());
+  for (size_t k = 0; k < dr.size(); k++) dr[k] = x1[k] - x0[k];
+  const auto mob = HardSphere::mobile_particles(dr.data(), n, dim, rstar, fraction);
+  // minimum images in the periodic dimensions of the analysis
+  double lo[3], hi[3];
+  bool per[3];
+  for (int a = 0; a < dim; a++) {
+    const int d = dim == 3 ? a : (a == 0 ? (a0 + 1) % 3 : (a0 + 2) % 3);
+    lo[a] = domain->boxlo[d];
+    hi[a] = domain->boxhi[d];
+    per[a] = domain->periodicity[d] != 0;
+  }
+  const auto s = HardSphere::strings(x0.data(), x1.data(), mob.data(), n, dim, delta, lo, hi, per);
+  stats[0] = s.nmobile;
+  stats[1] = s.nstrings;
+  stats[2] = s.nstrings_multi;
+  stats[3] = s.mean_number;
+  stats[4] = s.mean_weight;
+  stats[5] = s.mean_number_multi;
+  stats[6] = s.mean_weight_multi;
+  std::unordered_map<tagint, int> slot;
+  for (int k = 0; k < n; k++) slot[tags[k]] = k;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    string_id[i] = s.id[slot[atom->tag[i]]] + 1.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   1 mobile atoms, 2 strings, 3 strings of 2 or more, 4 number-averaged length, 5 weight-
+   averaged length (both with single atoms), 6-7 the same without single atoms
+------------------------------------------------------------------------- */
+
+double FixStrings::compute_vector(int i)
+{
+  return (i >= 0 && i < 7) ? stats[i] : 0.0;
+}
+
+void FixStrings::grow_arrays(int nmax)
+{
+  memory->grow(string_id, nmax, "strings:string_id");
+  vector_atom = string_id;
+}
+
+void FixStrings::copy_arrays(int i, int j, int)
+{
+  string_id[j] = string_id[i];
+}
+
+int FixStrings::pack_exchange(int i, double *buf)
+{
+  buf[0] = string_id[i];
+  return 1;
+}
+
+int FixStrings::unpack_exchange(int nlocal, double *buf)
+{
+  string_id[nlocal] = buf[0];
+  return 1;
+}
+
+double FixStrings::memory_usage()
+{
+  double bytes = (double) atom->nmax * sizeof(double);
+  for (const auto &r : ring) bytes += (double) r.capacity() * sizeof(double);
+  return bytes;
+}

@@ -1,0 +1,52 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(strings,FixStrings);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_STRINGS_H
+#define LMP_FIX_STRINGS_H
+
+#include "fix.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixStrings : public Fix {
+ public:
+  FixStrings(class LAMMPS *, int, char **);
+  ~FixStrings() override;
+
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void end_of_step() override;
+  double compute_vector(int) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  double memory_usage() override;
+
+ protected:
+  int lag, dim, axis;
+  double rstar, fraction, delta;
+  double *string_id;                        // per atom: string number + 1, 0 if not mobile
+  std::vector<std::vector<double>> ring;    // the last lag + 1 samples (ID order)
+  std::vector<tagint> tags;                 // ID order of the samples
+  int nsamples;
+  double stats[7];
+
+  void sample();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

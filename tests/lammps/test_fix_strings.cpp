@@ -1,0 +1,51 @@
+// Tests of fix strings through LAMMPS input against a hand-built string.
+
+#include "hs_testing.h"
+
+#include "atom.h"
+#include "fix.h"
+#include "modify.h"
+
+#include <map>
+
+TEST_F(LAMMPSFixture, FixStringsChainAndSingles)
+{
+  // a chain of 4 atoms 1 apart along x moving at +1: over a lag of 1 time unit each one moves
+  // into the next one's old place; one fast atom far away; two atoms at rest
+  commands({"units lj", "atom_style sphere", "boundary p p p", "region b block -20 20 -20 20 -5 5",
+            "create_box 1 b"});
+  for (int k = 0; k < 4; k++) command(fmt::format("create_atoms 1 single {} 0 0 units box", k));
+  commands({"create_atoms 1 single 10 10 0 units box", "create_atoms 1 single -10 5 0 units box",
+            "create_atoms 1 single -10 -5 0 units box", "set group all diameter 1.0",
+            "set group all mass 1.0", "group movers id 1:5", "velocity movers set 1 0 0",
+            "pair_style zero 1.0", "pair_coeff * *", "fix nve all nve", "timestep 0.01",
+            "fix st all strings 10 10 rstar 0.5", "run 100 post no"});
+  auto *f = lmp->modify->get_fix_by_id("st");
+  EXPECT_EQ(f->compute_vector(0), 5.0);    // mobile
+  EXPECT_EQ(f->compute_vector(1), 2.0);    // strings: the chain and the single fast atom
+  EXPECT_EQ(f->compute_vector(2), 1.0);
+  EXPECT_DOUBLE_EQ(f->compute_vector(3), 2.5);
+  EXPECT_DOUBLE_EQ(f->compute_vector(4), (16.0 + 1.0) / 5.0);
+  EXPECT_DOUBLE_EQ(f->compute_vector(5), 4.0);
+  EXPECT_DOUBLE_EQ(f->compute_vector(6), 4.0);
+  // per atom: the chain shares a string number, the resting atoms have 0
+  std::map<int, double> sid;
+  for (int i = 0; i < lmp->atom->nlocal; i++) sid[lmp->atom->tag[i]] = f->vector_atom[i];
+  for (const auto &p : sid) {
+    if (p.first <= 4 && sid.count(1)) EXPECT_EQ(p.second, sid[1]);
+    if (p.first >= 6) EXPECT_EQ(p.second, 0.0);
+    if (p.first <= 5) EXPECT_GT(p.second, 0.0);
+  }
+}
+
+TEST_F(LAMMPSFixture, FixStringsBadInput)
+{
+  commands({"units lj", "atom_style sphere", "region b block 0 5 0 5 0 5", "create_box 1 b"});
+  EXPECT_LMP_ERROR("Nevery = 0 must be >= 1", command("fix s all strings 0 5 rstar 1"));
+  EXPECT_LMP_ERROR("lag = 0 samples must be >= 1", command("fix s all strings 1 0 rstar 1"));
+  EXPECT_LMP_ERROR("exactly one of rstar or fraction", command("fix s all strings 1 5"));
+  EXPECT_LMP_ERROR("exactly one of rstar or fraction",
+                   command("fix s all strings 1 5 rstar 1 fraction 0.2"));
+  EXPECT_LMP_ERROR("fraction = 2 must be in", command("fix s all strings 1 5 fraction 2"));
+  EXPECT_LMP_ERROR("Unknown fix strings keyword: cut", command("fix s all strings 1 5 cut 1"));
+}
