@@ -60,7 +60,8 @@ add_library(hardsphereplugin MODULE
   src/fix_wall_hardsphere.cpp
   src/compute_psi6_atom.cpp
   src/fix_msd_origins.cpp
-  src/fix_strings.cpp)
+  src/fix_strings.cpp
+  src/gather_group.cpp)
 target_include_directories(hardsphereplugin PRIVATE ${LAMMPS_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(hardsphereplugin PRIVATE ${LAMMPS_DEFS} OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 target_link_libraries(hardsphereplugin PRIVATE hskernels MPI::MPI_CXX)

@@ -13,6 +13,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "gather_group.h"
 #include "group.h"
 #include "update.h"
 
@@ -118,35 +119,12 @@ void FixMSDOrigins::sample()
     full_warned = true;
     return;
   }
-  const int nlocal = atom->nlocal;
-  std::vector<double> send;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    double u[3];
-    domain->unmap(atom->x[i], atom->image[i], u);
-    send.insert(send.end(), {(double) atom->tag[i], u[0], u[1], u[2]});
-  }
-  int nsend = static_cast<int>(send.size());
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
-  MPI_Gather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
-  int ntot = 0;
-  if (comm->me == 0)
-    for (int p = 0; p < comm->nprocs; p++) {
-      displs[p] = ntot;
-      ntot += counts[p];
-    }
-  std::vector<double> recv(comm->me == 0 ? ntot : 0);
-  MPI_Gatherv(send.data(), nsend, MPI_DOUBLE, recv.data(), counts.data(), displs.data(), MPI_DOUBLE,
-              0, world);
+  std::vector<tagint> tags;
+  std::vector<double> xyz;
+  gather_group_unwrapped(lmp, groupbit, false, tags, xyz);
   if (comm->me == 0) {
-    const int n = ntot / 4;
-    std::vector<int> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      return recv[4 * a] < recv[4 * b];
-    });
-    for (int s = 0; s < n; s++) {
-      const double *r = &recv[4 * order[s] + 1];
+    for (size_t s = 0; s < tags.size(); s++) {
+      const double *r = &xyz[3 * s];
       if (dim == 3)
         frames.insert(frames.end(), {r[0], r[1], r[2]});
       else {

@@ -13,6 +13,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "gather_group.h"
 #include "memory.h"
 #include "update.h"
 
@@ -116,43 +117,21 @@ void FixStrings::end_of_step()
 
 void FixStrings::sample()
 {
-  // gather unwrapped positions by atom ID on every rank
+  // unwrapped positions by atom ID on every rank
   const int nlocal = atom->nlocal;
-  std::vector<double> send;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    double u[3];
-    domain->unmap(atom->x[i], atom->image[i], u);
-    send.insert(send.end(), {(double) atom->tag[i], u[0], u[1], u[2]});
-  }
-  int nsend = static_cast<int>(send.size());
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
-  MPI_Allgather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  int ntot = 0;
-  for (int p = 0; p < comm->nprocs; p++) {
-    displs[p] = ntot;
-    ntot += counts[p];
-  }
-  std::vector<double> recv(ntot);
-  MPI_Allgatherv(send.data(), nsend, MPI_DOUBLE, recv.data(), counts.data(), displs.data(),
-                 MPI_DOUBLE, world);
-  const int n = ntot / 4;
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return recv[4 * a] < recv[4 * b];
-  });
-  std::vector<tagint> t(n);
+  std::vector<tagint> t;
+  std::vector<double> xyz;
+  gather_group_unwrapped(lmp, groupbit, true, t, xyz);
+  const int n = static_cast<int>(t.size());
   std::vector<double> pos(static_cast<size_t>(n) * dim);
   const int a0 = axis < 0 ? 2 : axis;
   for (int s = 0; s < n; s++) {
-    const double *r = &recv[4 * order[s]];
-    t[s] = static_cast<tagint>(r[0]);
+    const double *r = &xyz[3 * s];
     if (dim == 3)
-      for (int a = 0; a < 3; a++) pos[3 * s + a] = r[1 + a];
+      for (int a = 0; a < 3; a++) pos[3 * s + a] = r[a];
     else {
-      pos[2 * s] = r[1 + (a0 + 1) % 3];
-      pos[2 * s + 1] = r[1 + (a0 + 2) % 3];
+      pos[2 * s] = r[(a0 + 1) % 3];
+      pos[2 * s + 1] = r[(a0 + 2) % 3];
     }
   }
   if (nsamples > 0 && t != tags)
