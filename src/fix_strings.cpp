@@ -20,6 +20,7 @@
 #include "hs_strings.h"
 
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 #include <unordered_map>
 
@@ -28,7 +29,7 @@ using namespace FixConst;
 
 FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), lag(0), dim(3), axis(-1), rstar(0.0), fraction(0.0), delta(0.0),
-    string_id(nullptr), nsamples(0)
+    string_id(nullptr), nsamples(0), rstar_auto(false)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix strings", error);
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -41,8 +42,13 @@ FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
     const std::string kw = arg[iarg];
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix strings " + kw, error);
     if (kw == "rstar") {
-      rstar = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (rstar <= 0.0) error->all(FLERR, iarg + 1, "Fix strings rstar = {} must be > 0", rstar);
+      if (strcmp(arg[iarg + 1], "auto") == 0)
+        rstar_auto = true;
+      else {
+        rstar = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (rstar <= 0.0)
+          error->all(FLERR, iarg + 1, "Fix strings rstar = {} must be > 0 or auto", rstar);
+      }
     } else if (kw == "fraction") {
       fraction = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (fraction <= 0.0 || fraction > 1.0)
@@ -60,7 +66,7 @@ FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, iarg, "Unknown fix strings keyword: {}", kw);
     iarg += 2;
   }
-  if ((rstar > 0.0) == (fraction > 0.0))
+  if ((rstar > 0.0 || rstar_auto) == (fraction > 0.0))
     error->all(FLERR, "Fix strings needs exactly one of rstar or fraction");
   if (domain->dimension == 2 && axis >= 0 && axis != 2)
     error->all(FLERR, "Fix strings in 2d: the plane is xy (plane z)");
@@ -69,7 +75,7 @@ FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
   size_peratom_cols = 0;
   peratom_freq = nevery;
   vector_flag = 1;
-  size_vector = 7;
+  size_vector = 8;
   extvector = 0;
   global_freq = nevery;
   maxexchange = 1;
@@ -146,7 +152,15 @@ void FixStrings::sample()
   const std::vector<double> &x0 = ring.front(), &x1 = ring.back();
   std::vector<double> dr(x0.size());
   for (size_t k = 0; k < dr.size(); k++) dr[k] = x1[k] - x0[k];
-  const auto mob = HardSphere::mobile_particles(dr.data(), n, dim, rstar, fraction);
+  double r_used = rstar;
+  if (rstar_auto) {
+    // r*: the last crossing of the self van Hove function over t* and its Gaussian
+    const HardSphere::VanHove v = HardSphere::van_hove(dr.data(), n, dim, 50);
+    r_used = v.rstar > 0.0 ? v.rstar : 1e300;    // no crossing: nothing is mobile
+  }
+  stats[7] = r_used < 1e300 ? r_used : 0.0;
+  const auto mob = HardSphere::mobile_particles(dr.data(), n, dim, rstar_auto ? r_used : rstar,
+                                                rstar_auto ? 0.0 : fraction);
   // minimum images in the periodic dimensions of the analysis
   double lo[3], hi[3];
   bool per[3];
@@ -174,12 +188,12 @@ void FixStrings::sample()
 
 /* ----------------------------------------------------------------------
    1 mobile atoms, 2 strings, 3 strings of 2 or more, 4 number-averaged length, 5 weight-
-   averaged length (both with single atoms), 6-7 the same without single atoms
+   averaged length (both with single atoms), 6-7 the same without single atoms, 8 the r* used
 ------------------------------------------------------------------------- */
 
 double FixStrings::compute_vector(int i)
 {
-  return (i >= 0 && i < 7) ? stats[i] : 0.0;
+  return (i >= 0 && i < 8) ? stats[i] : 0.0;
 }
 
 void FixStrings::grow_arrays(int nmax)

@@ -41,7 +41,8 @@ class FixStrings : public Fix {
   std::vector<std::vector<double>> ring;    // the last lag + 1 samples (ID order)
   std::vector<tagint> tags;                 // ID order of the samples
   int nsamples;
-  double stats[7];
+  bool rstar_auto;    // r* from the van Hove function at every sample
+  double stats[8];
 
   void sample();
 };

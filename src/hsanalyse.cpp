@@ -10,6 +10,7 @@
 //   hsanalyse msd FILE [--plane x|y|z] [--lags all|M]
 //   hsanalyse vanhove FILE --lag L [--plane x|y|z] [--bins B]
 //   hsanalyse strings FILE --lag L [--rstar R | --fraction F] [--delta D] [--plane x|y|z]
+//                     [--histogram 1]
 // Output: whitespace tables on standard output, with a # header. Lags are in frames.
 
 #include "hs_msd.h"
@@ -52,8 +53,9 @@ int main(int argc, char **argv)
     if (a.rfind("--", 0) != 0 || i + 1 >= argc) return fail("bad option " + a);
     opt[a.substr(2)] = argv[++i];
   }
-  const std::vector<std::string> known = {"k",   "cutoff", "plane", "threshold", "frame", "lags",
-                                          "lag", "bins",   "rstar", "fraction",  "delta"};
+  const std::vector<std::string> known = {"k",     "cutoff",   "plane", "threshold",
+                                          "frame", "lags",     "lag",   "bins",
+                                          "rstar", "fraction", "delta", "histogram"};
   for (const auto &o : opt)
     if (std::find(known.begin(), known.end(), o.first) == known.end())
       return fail("unknown option --" + o.first);
@@ -186,18 +188,30 @@ int main(int argc, char **argv)
       hi[a] = t.hi[dims[a]];
       per[a] = t.periodic[dims[a]];
     }
-    std::printf("# origin time n_mobile n_strings n_strings_ge2 mean_number mean_weight "
-                "mean_number_ge2 mean_weight_ge2 (delta %.6g)\n",
-                delta);
+    const bool hist = num("histogram", 0.0) != 0.0;
+    std::vector<long long> pooled;
+    if (!hist)
+      std::printf("# origin time n_mobile n_strings n_strings_ge2 mean_number mean_weight "
+                  "mean_number_ge2 mean_weight_ge2 (delta %.6g)\n",
+                  delta);
     for (int f = 0; f + lag < t.nframes; f++) {
       const double *x0 = &p[(size_t) f * n * dim], *x1 = &p[(size_t) (f + lag) * n * dim];
       std::vector<double> dr(static_cast<size_t>(n) * dim);
       for (size_t k = 0; k < dr.size(); k++) dr[k] = x1[k] - x0[k];
       const auto mob = mobile_particles(dr.data(), n, dim, rstar, fraction);
       const auto s = strings(x0, x1, mob.data(), n, dim, delta, lo, hi, per);
+      if (hist) {
+        if (pooled.size() < s.histogram.size()) pooled.resize(s.histogram.size(), 0);
+        for (size_t L = 0; L < s.histogram.size(); L++) pooled[L] += s.histogram[L];
+        continue;
+      }
       std::printf("%d %.17g %d %d %d %.17g %.17g %.17g %.17g\n", f, t.time[f], s.nmobile,
                   s.nstrings, s.nstrings_multi, s.mean_number, s.mean_weight, s.mean_number_multi,
                   s.mean_weight_multi);
+    }
+    if (hist) {
+      std::printf("# length strings (all origins pooled)\n");
+      for (size_t L = 1; L < pooled.size(); L++) std::printf("%zu %lld\n", L, pooled[L]);
     }
     return 0;
   }

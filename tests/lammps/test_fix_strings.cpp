@@ -8,6 +8,8 @@
 
 #include <map>
 
+#include "atom.h"
+
 TEST_F(LAMMPSFixture, FixStringsChainAndSingles)
 {
   // a chain of 4 atoms 1 apart along x moving at +1: over a lag of 1 time unit each one moves
@@ -36,6 +38,27 @@ TEST_F(LAMMPSFixture, FixStringsChainAndSingles)
     if (p.first >= 6) EXPECT_EQ(p.second, 0.0);
     if (p.first <= 5) EXPECT_GT(p.second, 0.0);
   }
+}
+
+// r* from the van Hove function: a population of fast atoms among slow ones (two Gaussian
+// speeds) makes the measured distribution cross its Gaussian; the fast ones are mobile.
+TEST_F(LAMMPSFixture, FixStringsRstarAuto)
+{
+  commands({"units lj", "dimension 2", "atom_style sphere", "boundary p p p", "lattice sq 0.25",
+            "region b block 0 30 0 30 -0.5 0.5", "create_box 1 b", "create_atoms 1 box",
+            "set group all diameter 1.0", "set group all mass 1.0",
+            "variable vx atom (0.2+1.8*(id%5==0))*normal(0,1,1234)",
+            "variable vy atom (0.2+1.8*(id%5==0))*normal(0,1,4321)", "velocity all set v_vx v_vy 0",
+            "pair_style zero 1.0", "pair_coeff * *", "fix nve all nve", "timestep 0.01",
+            "fix st all strings 10 10 rstar auto plane z", "run 100 post no"});
+  auto *f = lmp->modify->get_fix_by_id("st");
+  const double rstar = f->compute_vector(7);
+  EXPECT_GT(rstar, 0.2);
+  EXPECT_LT(rstar, 2.0);
+  // about the fifth of the atoms that are fast
+  const double natoms = static_cast<double>(lmp->atom->natoms);
+  EXPECT_GT(f->compute_vector(0), 0.1 * natoms);
+  EXPECT_LT(f->compute_vector(0), 0.3 * natoms);
 }
 
 TEST_F(LAMMPSFixture, FixStringsBadInput)
