@@ -29,7 +29,7 @@ using namespace FixConst;
 
 FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), lag(0), dim(3), axis(-1), rstar(0.0), fraction(0.0), delta(0.0),
-    string_id(nullptr), nsamples(0), rstar_auto(false)
+    string_id(nullptr), nsamples(0), rstar_auto(false), nbins(50)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix strings", error);
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -53,6 +53,9 @@ FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
       fraction = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (fraction <= 0.0 || fraction > 1.0)
         error->all(FLERR, iarg + 1, "Fix strings fraction = {} must be in (0, 1]", fraction);
+    } else if (kw == "bins") {
+      nbins = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (nbins < 2) error->all(FLERR, iarg + 1, "Fix strings bins = {} must be >= 2", nbins);
     } else if (kw == "delta") {
       delta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (delta <= 0.0) error->all(FLERR, iarg + 1, "Fix strings delta = {} must be > 0", delta);
@@ -76,6 +79,11 @@ FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
   peratom_freq = nevery;
   vector_flag = 1;
   size_vector = 8;
+  array_flag = 1;
+  size_array_rows = nbins;
+  size_array_cols = 3;
+  extarray = 0;
+  vanhove.assign(3 * nbins, 0.0);
   extvector = 0;
   global_freq = nevery;
   maxexchange = 1;
@@ -152,12 +160,15 @@ void FixStrings::sample()
   const std::vector<double> &x0 = ring.front(), &x1 = ring.back();
   std::vector<double> dr(x0.size());
   for (size_t k = 0; k < dr.size(); k++) dr[k] = x1[k] - x0[k];
-  double r_used = rstar;
-  if (rstar_auto) {
-    // r*: the last crossing of the self van Hove function over t* and its Gaussian
-    const HardSphere::VanHove v = HardSphere::van_hove(dr.data(), n, dim, 50);
-    r_used = v.rstar > 0.0 ? v.rstar : 1e300;    // no crossing: nothing is mobile
+  // the self van Hove function over t* against its Gaussian; r* its last crossing
+  const HardSphere::VanHove v = HardSphere::van_hove(dr.data(), n, dim, nbins);
+  for (int b = 0; b < nbins; b++) {
+    vanhove[3 * b] = v.r[b];
+    vanhove[3 * b + 1] = v.measured[b];
+    vanhove[3 * b + 2] = v.gaussian[b];
   }
+  double r_used = rstar;
+  if (rstar_auto) r_used = v.rstar > 0.0 ? v.rstar : 1e300;    // no crossing: nothing mobile
   stats[7] = r_used < 1e300 ? r_used : 0.0;
   const auto mob = HardSphere::mobile_particles(dr.data(), n, dim, rstar_auto ? r_used : rstar,
                                                 rstar_auto ? 0.0 : fraction);
@@ -194,6 +205,17 @@ void FixStrings::sample()
 double FixStrings::compute_vector(int i)
 {
   return (i >= 0 && i < 8) ? stats[i] : 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   array: the self van Hove function of the last sample, rows = bins: r, measured P(r), P(r) of
+   the Gaussian with the same <dr^2>
+------------------------------------------------------------------------- */
+
+double FixStrings::compute_array(int i, int j)
+{
+  if (i < 0 || i >= nbins || j < 0 || j > 2) return 0.0;
+  return vanhove[3 * i + j];
 }
 
 void FixStrings::grow_arrays(int nmax)

@@ -28,6 +28,7 @@ class FixStrings : public Fix {
   void setup(int) override;
   void end_of_step() override;
   double compute_vector(int) override;
+  double compute_array(int, int) override;
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
   int pack_exchange(int, double *) override;
@@ -43,6 +44,8 @@ class FixStrings : public Fix {
   int nsamples;
   bool rstar_auto;    // r* from the van Hove function at every sample
   double stats[8];
+  int nbins;
+  std::vector<double> vanhove;    // bins x (r, measured, gaussian)
 
   void sample();
 };

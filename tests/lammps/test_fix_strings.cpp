@@ -47,18 +47,36 @@ TEST_F(LAMMPSFixture, FixStringsRstarAuto)
   commands({"units lj", "dimension 2", "atom_style sphere", "boundary p p p", "lattice sq 0.25",
             "region b block 0 30 0 30 -0.5 0.5", "create_box 1 b", "create_atoms 1 box",
             "set group all diameter 1.0", "set group all mass 1.0",
-            "variable vx atom (0.2+1.8*(id%5==0))*normal(0,1,1234)",
-            "variable vy atom (0.2+1.8*(id%5==0))*normal(0,1,4321)", "velocity all set v_vx v_vy 0",
-            "pair_style zero 1.0", "pair_coeff * *", "fix nve all nve", "timestep 0.01",
-            "fix st all strings 10 10 rstar auto plane z", "run 100 post no"});
+            // Gaussian velocities by Box-Muller from hashes of the atom ID (the same on any
+            // number of ranks): speeds 10 times larger for every fifth atom
+            "variable h1 atom sin(id*12.9898)*43758.5453", "variable u1 atom v_h1-floor(v_h1)",
+            "variable h2 atom sin(id*78.233)*24634.6345", "variable u2 atom v_h2-floor(v_h2)",
+            "variable g atom (0.2+1.8*(id%5==0))*sqrt(-2*ln(v_u1+1e-12))",
+            "variable vx atom v_g*cos(2*PI*v_u2)", "variable vy atom v_g*sin(2*PI*v_u2)",
+            "velocity all set v_vx v_vy 0", "pair_style zero 1.0", "pair_coeff * *",
+            "fix nve all nve", "timestep 0.01", "fix st all strings 10 10 rstar auto plane z",
+            "run 100 post no"});
   auto *f = lmp->modify->get_fix_by_id("st");
   const double rstar = f->compute_vector(7);
-  EXPECT_GT(rstar, 0.2);
-  EXPECT_LT(rstar, 2.0);
+  // between the rms displacements over t* = 1 of the slow (0.28) and the fast (2.8) atoms
+  EXPECT_GT(rstar, 0.28);
+  EXPECT_LT(rstar, 2.8);
   // about the fifth of the atoms that are fast
   const double natoms = static_cast<double>(lmp->atom->natoms);
   EXPECT_GT(f->compute_vector(0), 0.1 * natoms);
   EXPECT_LT(f->compute_vector(0), 0.3 * natoms);
+  // the van Hove array: normalised densities, and r* where measured and Gaussian cross
+  double norm = 0.0;
+  for (int b = 0; b < 50; b++)
+    norm += f->compute_array(b, 1) * (f->compute_array(1, 0) - f->compute_array(0, 0));
+  EXPECT_NEAR(norm, 1.0, 1e-9);
+  int cross = -1;
+  for (int b = 1; b < 50; b++)
+    if (f->compute_array(b - 1, 0) <= rstar && rstar <= f->compute_array(b, 0)) cross = b;
+  ASSERT_GT(cross, 0);
+  const double d0 = f->compute_array(cross - 1, 1) - f->compute_array(cross - 1, 2);
+  const double d1 = f->compute_array(cross, 1) - f->compute_array(cross, 2);
+  EXPECT_LE(d0 * d1, 0.0);
 }
 
 TEST_F(LAMMPSFixture, FixStringsBadInput)
