@@ -69,8 +69,10 @@ FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, iarg, "Unknown fix strings keyword: {}", kw);
     iarg += 2;
   }
-  if ((rstar > 0.0 || rstar_auto) == (fraction > 0.0))
-    error->all(FLERR, "Fix strings needs exactly one of rstar or fraction");
+  if ((rstar > 0.0 || rstar_auto) && fraction > 0.0)
+    error->all(FLERR, "Fix strings takes one of rstar or fraction, not both");
+  if (rstar <= 0.0 && fraction <= 0.0)
+    rstar_auto = true;    // default: r* from the van Hove function
   if (domain->dimension == 2 && axis >= 0 && axis != 2)
     error->all(FLERR, "Fix strings in 2d: the plane is xy (plane z)");
 

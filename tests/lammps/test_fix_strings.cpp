@@ -84,8 +84,7 @@ TEST_F(LAMMPSFixture, FixStringsBadInput)
   commands({"units lj", "atom_style sphere", "region b block 0 5 0 5 0 5", "create_box 1 b"});
   EXPECT_LMP_ERROR("Nevery = 0 must be >= 1", command("fix s all strings 0 5 rstar 1"));
   EXPECT_LMP_ERROR("lag = 0 samples must be >= 1", command("fix s all strings 1 0 rstar 1"));
-  EXPECT_LMP_ERROR("exactly one of rstar or fraction", command("fix s all strings 1 5"));
-  EXPECT_LMP_ERROR("exactly one of rstar or fraction",
+  EXPECT_LMP_ERROR("one of rstar or fraction, not both",
                    command("fix s all strings 1 5 rstar 1 fraction 0.2"));
   EXPECT_LMP_ERROR("fraction = 2 must be in", command("fix s all strings 1 5 fraction 2"));
   EXPECT_LMP_ERROR("Unknown fix strings keyword: cut", command("fix s all strings 1 5 cut 1"));
