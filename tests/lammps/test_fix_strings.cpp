@@ -54,8 +54,8 @@ TEST_F(LAMMPSFixture, FixStringsRstarAuto)
             "variable g atom (0.2+1.8*(id%5==0))*sqrt(-2*ln(v_u1+1e-12))",
             "variable vx atom v_g*cos(2*PI*v_u2)", "variable vy atom v_g*sin(2*PI*v_u2)",
             "velocity all set v_vx v_vy 0", "pair_style zero 1.0", "pair_coeff * *",
-            "fix nve all nve", "timestep 0.01", "fix st all strings 10 10 rstar auto plane z",
-            "run 100 post no"});
+            "fix nve all nve", "timestep 0.01",
+            "fix st all strings 10 10 plane z" /* rstar auto by default */, "run 100 post no"});
   auto *f = lmp->modify->get_fix_by_id("st");
   const double rstar = f->compute_vector(7);
   // between the rms displacements over t* = 1 of the slow (0.28) and the fast (2.8) atoms
