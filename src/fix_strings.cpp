@@ -53,6 +53,8 @@ FixStrings::FixStrings(LAMMPS *lmp, int narg, char **arg) :
       fraction = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (fraction <= 0.0 || fraction > 1.0)
         error->all(FLERR, iarg + 1, "Fix strings fraction = {} must be in (0, 1]", fraction);
+    } else if (kw == "file") {
+      file = arg[iarg + 1];
     } else if (kw == "bins") {
       nbins = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (nbins < 2) error->all(FLERR, iarg + 1, "Fix strings bins = {} must be >= 2", nbins);
@@ -103,7 +105,19 @@ FixStrings::~FixStrings()
 
 int FixStrings::setmask()
 {
-  return END_OF_STEP;
+  return END_OF_STEP | POST_RUN;
+}
+
+// the string-length distribution pooled over all origins so far
+void FixStrings::post_run()
+{
+  if (file.empty() || comm->me != 0) return;
+  FILE *fp = fopen(file.c_str(), "w");
+  if (!fp) error->one(FLERR, "Fix strings: cannot open file {}: {}", file, utils::getsyserror());
+  fmt::print(fp, "# fix strings {}: string lengths pooled over {} origins\n# length strings\n", id,
+             norigins);
+  for (size_t L = 1; L < pooled.size(); L++) fmt::print(fp, "{} {}\n", L, pooled[L]);
+  fclose(fp);
 }
 
 void FixStrings::init()
@@ -184,6 +198,9 @@ void FixStrings::sample()
     per[a] = domain->periodicity[d] != 0;
   }
   const auto s = HardSphere::strings(x0.data(), x1.data(), mob.data(), n, dim, delta, lo, hi, per);
+  norigins++;
+  if (pooled.size() < s.histogram.size()) pooled.resize(s.histogram.size(), 0);
+  for (size_t L = 0; L < s.histogram.size(); L++) pooled[L] += s.histogram[L];
   stats[0] = s.nmobile;
   stats[1] = s.nstrings;
   stats[2] = s.nstrings_multi;

@@ -14,6 +14,7 @@ FixStyle(strings,FixStrings);
 
 #include "fix.h"
 
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -27,6 +28,7 @@ class FixStrings : public Fix {
   void init() override;
   void setup(int) override;
   void end_of_step() override;
+  void post_run() override;
   double compute_vector(int) override;
   double compute_array(int, int) override;
   void grow_arrays(int) override;
@@ -45,6 +47,9 @@ class FixStrings : public Fix {
   bool rstar_auto;    // r* from the van Hove function at every sample
   double stats[8];
   int nbins;
+  std::string file;    // pooled length distribution, written after each run
+  std::vector<bigint> pooled;
+  bigint norigins = 0;
   std::vector<double> vanhove;    // bins x (r, measured, gaussian)
 
   void sample();

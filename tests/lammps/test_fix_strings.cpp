@@ -6,12 +6,16 @@
 #include "fix.h"
 #include "modify.h"
 
+#include <cstdio>
+#include <fstream>
 #include <map>
+#include <sstream>
 
 #include "atom.h"
 
 TEST_F(LAMMPSFixture, FixStringsChainAndSingles)
 {
+  const std::string file = "hs_strings_" + std::to_string(nprocs()) + ".txt";
   // a chain of 4 atoms 1 apart along x moving at +1: over a lag of 1 time unit each one moves
   // into the next one's old place; one fast atom far away; two atoms at rest
   commands({"units lj", "atom_style sphere", "boundary p p p", "region b block -20 20 -20 20 -5 5",
@@ -21,7 +25,7 @@ TEST_F(LAMMPSFixture, FixStringsChainAndSingles)
             "create_atoms 1 single -10 -5 0 units box", "set group all diameter 1.0",
             "set group all mass 1.0", "group movers id 1:5", "velocity movers set 1 0 0",
             "pair_style zero 1.0", "pair_coeff * *", "fix nve all nve", "timestep 0.01",
-            "fix st all strings 10 10 rstar 0.5", "run 100 post no"});
+            "fix st all strings 10 10 rstar 0.5 file " + file, "run 100 post no"});
   auto *f = lmp->modify->get_fix_by_id("st");
   EXPECT_EQ(f->compute_vector(0), 5.0);    // mobile
   EXPECT_EQ(f->compute_vector(1), 2.0);    // strings: the chain and the single fast atom
@@ -37,6 +41,27 @@ TEST_F(LAMMPSFixture, FixStringsChainAndSingles)
     if (p.first <= 4 && sid.count(1)) EXPECT_EQ(p.second, sid[1]);
     if (p.first >= 6) EXPECT_EQ(p.second, 0.0);
     if (p.first <= 5) EXPECT_GT(p.second, 0.0);
+  }
+  // the pooled distribution: one origin (samples 0 and 10), a string of 4 and one of 1
+  MPI_Barrier(MPI_COMM_WORLD);
+  int me;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  if (me == 0) {
+    std::ifstream in(file);
+    std::string line;
+    std::map<int, long> dist;
+    while (std::getline(in, line))
+      if (!line.empty() && line[0] != '#') {
+        std::istringstream is(line);
+        int L;
+        long c;
+        is >> L >> c;
+        dist[L] = c;
+      }
+    EXPECT_EQ(dist[1], 1);
+    EXPECT_EQ(dist[4], 1);
+    EXPECT_EQ(dist[2] + dist[3], 0);
+    std::remove(file.c_str());
   }
 }
 
