@@ -15,6 +15,8 @@
 
 #include <mpi.h>
 
+#include <cstdio>
+#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
@@ -61,6 +63,23 @@ class LAMMPSFixture : public ::testing::Test {
     return n;
   }
 };
+
+// The data lines (not empty, not starting with #) of a file that rank 0 wrote, read on rank 0
+// after all ranks got here; empty on the other ranks. The file is removed.
+inline std::vector<std::string> rank0_data_lines(const std::string &file)
+{
+  MPI_Barrier(MPI_COMM_WORLD);
+  int me;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  std::vector<std::string> lines;
+  if (me != 0) return lines;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  std::remove(file.c_str());
+  return lines;
+}
 
 // Expect a LAMMPS error whose message matches the regex.
 #define EXPECT_LMP_ERROR(pattern, cmd)                                           \

@@ -74,18 +74,8 @@ TEST_F(MsdTest, PlaneLogLagsAndFile)
   EXPECT_GT(rows, 8);
   EXPECT_LT(rows, 20);
   EXPECT_DOUBLE_EQ(cell(rows, 0), 200.0);    // the longest lag, 200 of 201 frames
-  MPI_Barrier(MPI_COMM_WORLD);
-  int me;
-  MPI_Comm_rank(MPI_COMM_WORLD, &me);
-  if (me == 0) {
-    std::ifstream in(file);
-    std::string line;
-    int data = 0;
-    while (std::getline(in, line))
-      if (!line.empty() && line[0] != '#') data++;
-    EXPECT_EQ(data, rows + 1);
-    std::remove(file.c_str());
-  }
+  const auto lines = rank0_data_lines(file);
+  if (!lines.empty() || nprocs() == 1) EXPECT_EQ(static_cast<int>(lines.size()), rows + 1);
 }
 
 TEST_F(MsdTest, BadInput)

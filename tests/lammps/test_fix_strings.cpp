@@ -43,25 +43,21 @@ TEST_F(LAMMPSFixture, FixStringsChainAndSingles)
     if (p.first <= 5) EXPECT_GT(p.second, 0.0);
   }
   // the pooled distribution: one origin (samples 0 and 10), a string of 4 and one of 1
-  MPI_Barrier(MPI_COMM_WORLD);
+  const auto lines = rank0_data_lines(file);
+  std::map<int, long> dist;
+  for (const auto &l : lines) {
+    std::istringstream is(l);
+    int L;
+    long c;
+    is >> L >> c;
+    dist[L] = c;
+  }
   int me;
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (me == 0) {
-    std::ifstream in(file);
-    std::string line;
-    std::map<int, long> dist;
-    while (std::getline(in, line))
-      if (!line.empty() && line[0] != '#') {
-        std::istringstream is(line);
-        int L;
-        long c;
-        is >> L >> c;
-        dist[L] = c;
-      }
     EXPECT_EQ(dist[1], 1);
     EXPECT_EQ(dist[4], 1);
     EXPECT_EQ(dist[2] + dist[3], 0);
-    std::remove(file.c_str());
   }
 }
 
