@@ -93,20 +93,7 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + 6 > narg) utils::missing_cmd_args(FLERR, cmd + " cylinder", error);
     WallSurface s;
     s.kind = WallSurface::CYLINDER;
-    const std::string dim = arg[iarg + 1];
-    int ax = -1;
-    if (dim == "x") ax = 0;
-    if (dim == "y") ax = 1;
-    if (dim == "z") ax = 2;
-    if (ax < 0)
-      error->all(FLERR, iarg + 1, "Fix wall/hardsphere cylinder axis {} must be x, y or z", dim);
-    s.n[0] = s.n[1] = s.n[2] = 0.0;
-    s.n[ax] = 1.0;
-    const double c1 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-    const double c2 = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
-    s.p[ax] = 0.0;
-    s.p[(ax + 1) % 3] = ax == 1 ? c2 : c1;
-    s.p[(ax + 2) % 3] = ax == 1 ? c1 : c2;
+    axis_args(s, arg, iarg + 1, "cylinder");
     s.radius = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
     if (s.radius <= 0.0)
       error->all(FLERR, iarg + 4, "Fix wall/hardsphere cylinder radius {} must be > 0", s.radius);
@@ -153,19 +140,7 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + 7 > narg) utils::missing_cmd_args(FLERR, cmd + " tube", error);
     WallSurface s;
     s.kind = WallSurface::TUBE;
-    const std::string dim = arg[iarg + 1];
-    int ax = -1;
-    if (dim == "x") ax = 0;
-    if (dim == "y") ax = 1;
-    if (dim == "z") ax = 2;
-    if (ax < 0)
-      error->all(FLERR, iarg + 1, "Fix wall/hardsphere tube axis {} must be x, y or z", dim);
-    s.n[0] = s.n[1] = s.n[2] = 0.0;
-    s.n[ax] = 1.0;
-    const double c1 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-    const double c2 = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
-    s.p[(ax + 1) % 3] = ax == 1 ? c2 : c1;
-    s.p[(ax + 2) % 3] = ax == 1 ? c1 : c2;
+    const int ax = axis_args(s, arg, iarg + 1, "tube");
     s.radius = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
     if (s.radius <= 0.0)
       error->all(FLERR, iarg + 4, "Fix wall/hardsphere tube radius {} must be > 0", s.radius);
@@ -295,6 +270,29 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
   extvector = 0;
   extarray = 0;
   restart_global = 1;
+}
+
+/* ----------------------------------------------------------------------
+   "dim c1 c2" of a cylinder or tube at arg[i]: axis along x, y or z through (c1, c2) in the
+   other two dimensions (y z, x z, x y); returns the axis index
+------------------------------------------------------------------------- */
+
+int FixWallHardsphere::axis_args(HardSphere::WallSurface &s, char **arg, int i, const char *what)
+{
+  const std::string dim = arg[i];
+  int ax = -1;
+  if (dim == "x") ax = 0;
+  if (dim == "y") ax = 1;
+  if (dim == "z") ax = 2;
+  if (ax < 0) error->all(FLERR, i, "Fix wall/hardsphere {} axis {} must be x, y or z", what, dim);
+  s.n[0] = s.n[1] = s.n[2] = 0.0;
+  s.n[ax] = 1.0;
+  const double c1 = utils::numeric(FLERR, arg[i + 1], false, lmp);
+  const double c2 = utils::numeric(FLERR, arg[i + 2], false, lmp);
+  s.p[ax] = 0.0;
+  s.p[(ax + 1) % 3] = ax == 1 ? c2 : c1;
+  s.p[(ax + 2) % 3] = ax == 1 ? c1 : c2;
+  return ax;
 }
 
 FixWallHardsphere::~FixWallHardsphere()

@@ -19,7 +19,8 @@ FixStyle(wall/hardsphere,FixWallHardsphere);
 
 namespace HardSphere {
 class Wall;
-}
+struct WallSurface;
+}    // namespace HardSphere
 
 namespace LAMMPS_NS {
 
@@ -42,6 +43,7 @@ class FixWallHardsphere : public Fix {
   int nwarn;
   double current_time() const;
   void detach();
+  int axis_args(HardSphere::WallSurface &, char **, int, const char *);
 };
 
 }    // namespace LAMMPS_NS

@@ -56,6 +56,18 @@ class LAMMPSFixture : public ::testing::Test {
     command("variable hs_tmp equal " + expr);
     return lmp->input->variable->compute_equal("v_hs_tmp");
   }
+  // A serial instance on this rank alone with the plugin, for the same scene as a reference.
+  // Plugins are registered per process, so the fixture's own instance is destroyed first
+  // (call create() after deleting the reference).
+  LAMMPS_NS::LAMMPS *serial_reference()
+  {
+    destroy();
+    std::vector<const char *> args = {"ref",  "-log",    "none",    "-echo",
+                                      "none", "-nocite", "-screen", "none"};
+    auto *ref = new LAMMPS_NS::LAMMPS(args.size(), (char **) args.data(), MPI_COMM_SELF);
+    ref->input->one("plugin load " HARDSPHERE_PLUGIN);
+    return ref;
+  }
   int nprocs() const
   {
     int n;

@@ -281,11 +281,7 @@ TEST_F(FixTest, SameResultOnAnyRankCount)
   };
   // the reference: the same scene on one rank (every rank runs its own copy); plugins are
   // registered per process, so only one instance may hold the plugin at a time
-  destroy();
-  std::vector<const char *> args = {"ref",  "-log",    "none",    "-echo",
-                                    "none", "-nocite", "-screen", "none"};
-  auto *ref = new LAMMPS_NS::LAMMPS(args.size(), (char **) args.data(), MPI_COMM_SELF);
-  ref->input->one("plugin load " HARDSPHERE_PLUGIN);
+  auto *ref = serial_reference();
   run(ref);
   auto serial = global_state(ref);
   const double ncoll_ref = ref->modify->get_fix_by_id("hs")->compute_vector(1);

@@ -362,11 +362,7 @@ TEST_F(WallTest, SameResultOnAnyRankCount)
               "timestep 0.01", "run 1500"});
     lmp = keep;
   };
-  destroy();
-  std::vector<const char *> args = {"ref",  "-log",    "none",    "-echo",
-                                    "none", "-nocite", "-screen", "none"};
-  auto *ref = new LAMMPS_NS::LAMMPS(args.size(), (char **) args.data(), MPI_COMM_SELF);
-  ref->input->one("plugin load " HARDSPHERE_PLUGIN);
+  auto *ref = serial_reference();
   run(ref);
   auto serial = global_state(ref);
   const double hits_ref = ref->modify->get_fix_by_id("box")->compute_vector(1);
