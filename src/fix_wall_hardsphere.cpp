@@ -15,6 +15,7 @@
 #include "fix_nve_hardsphere.h"
 #include "force.h"
 #include "modify.h"
+#include "pair_hardsphere.h"
 #include "update.h"
 
 #include "hs_wall.h"
@@ -38,15 +39,23 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
   const std::string cmd = "fix wall/hardsphere";
   if (narg < 6) utils::missing_cmd_args(FLERR, cmd, error);
 
-  wall->en = utils::numeric(FLERR, arg[3], false, lmp);
-  wall->et = utils::numeric(FLERR, arg[4], false, lmp);
+  // the coefficients: numbers, or "file FILE material1 material2" from a parameter file
+  int iarg = 5;
+  if (strcmp(arg[3], "file") == 0) {
+    if (narg < 8) utils::missing_cmd_args(FLERR, cmd + " file", error);
+    PairHardsphere::lookup(lmp, arg[4], arg[5], arg[6], wall->en, wall->et);
+    iarg = 7;
+  } else {
+    wall->en = utils::numeric(FLERR, arg[3], false, lmp);
+    wall->et = utils::numeric(FLERR, arg[4], false, lmp);
+  }
   if (wall->en < 0.0 || wall->en > 1.0)
     error->all(FLERR, 3, "Fix wall/hardsphere e_n = {} must be between 0 and 1", wall->en);
   if (wall->et < -1.0 || wall->et > 1.0)
     error->all(FLERR, 4, "Fix wall/hardsphere e_t = {} must be between -1 and 1", wall->et);
 
   // the primitive
-  int iarg = 5;
+  if (iarg >= narg) utils::missing_cmd_args(FLERR, cmd, error);
   const std::string prim = arg[iarg];
   if (prim == "plane") {
     if (iarg + 7 > narg) utils::missing_cmd_args(FLERR, cmd + " plane", error);

@@ -134,6 +134,64 @@ void PairHardsphere::coeff(int narg, char **arg)
    parameter file: lines "material1 material2 e_n e_t"; '#' starts a comment
 ------------------------------------------------------------------------- */
 
+void PairHardsphere::read_entries(
+    LAMMPS *lmp, const char *file,
+    std::map<std::pair<std::string, std::string>, std::pair<double, double>> &entries,
+    std::string &errmsg)
+{
+  try {
+    PotentialFileReader reader(lmp, file, "hardsphere");
+    char *line;
+    while (errmsg.empty() && (line = reader.next_line(4))) {
+      ValueTokenizer values(line);
+      std::string m1 = values.next_string();
+      std::string m2 = values.next_string();
+      const double en = values.next_double();
+      const double et = values.next_double();
+      if (en < 0.0 || en > 1.0 || et < -1.0 || et > 1.0)
+        errmsg = fmt::format("Hardsphere parameter file {}: e_n = {} must be in [0, 1] and "
+                             "e_t = {} in [-1, 1] for {} {}",
+                             file, en, et, m1, m2);
+      entries[{m1, m2}] = {en, et};
+      entries[{m2, m1}] = {en, et};
+    }
+  } catch (std::exception &e) {
+    errmsg = fmt::format("Cannot read hardsphere parameter file {}: {}", file, e.what());
+  }
+}
+
+bool PairHardsphere::lookup(LAMMPS *lmp, const char *file, const std::string &m1,
+                            const std::string &m2, double &en, double &et)
+{
+  std::string errmsg;
+  double v[2] = {0.0, 0.0};
+  if (lmp->comm->me == 0) {
+    std::map<std::pair<std::string, std::string>, std::pair<double, double>> entries;
+    read_entries(lmp, file, entries, errmsg);
+    if (errmsg.empty()) {
+      auto it = entries.find({m1, m2});
+      if (it == entries.end())
+        errmsg = fmt::format("Hardsphere parameter file {} has no entry for materials {} {}", file,
+                             m1, m2);
+      else {
+        v[0] = it->second.first;
+        v[1] = it->second.second;
+      }
+    }
+  }
+  int len = errmsg.size();
+  MPI_Bcast(&len, 1, MPI_INT, 0, lmp->world);
+  if (len > 0) {
+    errmsg.resize(len);
+    MPI_Bcast(&errmsg[0], len, MPI_CHAR, 0, lmp->world);
+    lmp->error->all(FLERR, errmsg);
+  }
+  MPI_Bcast(v, 2, MPI_DOUBLE, 0, lmp->world);
+  en = v[0];
+  et = v[1];
+  return true;
+}
+
 void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
 {
   // rank 0 reads and looks up; errors are broadcast so that every rank stops cleanly
@@ -142,25 +200,7 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
   std::string errmsg;
   if (comm->me == 0) {
     std::map<std::pair<std::string, std::string>, std::pair<double, double>> entries;
-    try {
-      PotentialFileReader reader(lmp, file, "hardsphere");
-      char *line;
-      while (errmsg.empty() && (line = reader.next_line(4))) {
-        ValueTokenizer values(line);
-        std::string m1 = values.next_string();
-        std::string m2 = values.next_string();
-        const double en = values.next_double();
-        const double et = values.next_double();
-        if (en < 0.0 || en > 1.0 || et < -1.0 || et > 1.0)
-          errmsg = fmt::format("Hardsphere parameter file {}: e_n = {} must be in [0, 1] and "
-                               "e_t = {} in [-1, 1] for {} {}",
-                               file, en, et, m1, m2);
-        entries[{m1, m2}] = {en, et};
-        entries[{m2, m1}] = {en, et};
-      }
-    } catch (std::exception &e) {
-      errmsg = fmt::format("Cannot read hardsphere parameter file {}: {}", file, e.what());
-    }
+    read_entries(lmp, file, entries, errmsg);
     for (int i = 1; i <= ntypes && errmsg.empty(); i++)
       for (int j = i; j <= ntypes && errmsg.empty(); j++) {
         if (strcmp(names[i - 1], "NULL") == 0 || strcmp(names[j - 1], "NULL") == 0) continue;

@@ -14,6 +14,10 @@ PairStyle(hardsphere,PairHardsphere);
 
 #include "pair.h"
 
+#include <map>
+#include <string>
+#include <utility>
+
 namespace HardSphere {
 struct CoeffTable;
 }
@@ -50,6 +54,15 @@ class PairHardsphere : public Pair {
 
   virtual void allocate();
   void read_file(const char *file, int narg, char **names);
+  static void
+  read_entries(class LAMMPS *, const char *file,
+               std::map<std::pair<std::string, std::string>, std::pair<double, double>> &entries,
+               std::string &errmsg);
+
+ public:
+  // e_n and e_t of a material pair from a parameter file (read on rank 0, errors on all ranks)
+  static bool lookup(class LAMMPS *, const char *file, const std::string &m1, const std::string &m2,
+                     double &en, double &et);
 };
 
 }    // namespace LAMMPS_NS

@@ -93,6 +93,25 @@ TEST_F(WallTest, BouncingBallIsExact)
   EXPECT_LE(s[2] - 0.5, 1e-4 * 0.5 * (1.0 + 1e-9));
 }
 
+// Wall coefficients from a parameter file of potentials/: the seed's steel on wall, e_n = 0.9.
+TEST_F(WallTest, CoefficientsFromParameterFile)
+{
+  const std::string pot = HARDSPHERE_SOURCE_DIR "/potentials/murdoch2012.hardsphere";
+  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -2 2 -2 2 -1 3",
+            "create_box 1 b", "create_atoms 1 single 0 0 1.5 units box", "set type 1 diameter 1.0",
+            "set type 1 mass 1.0", "pair_style hardsphere", "pair_coeff * * " + pot + " steel",
+            "fix hs all nve/hardsphere gravity 0 0 -1",
+            "fix floor all wall/hardsphere file " + pot + " steel wall plane 0 0 0 0 0 1",
+            "timestep 0.01", "run 200"});
+  // first impact at t = sqrt(2), rebound 0.9 sqrt(2); at t = 2 the ball rises
+  const double u1 = std::sqrt(2.0), h = 2.0 - std::sqrt(2.0);
+  auto s = global_state(lmp);
+  EXPECT_NEAR(s[5], 0.9 * u1 - h, 1e-12);
+  EXPECT_LMP_ERROR(
+      "has no entry for materials steel glass",
+      command("fix f2 all wall/hardsphere file " + pot + " steel glass plane 0 0 0 0 0 1"));
+}
+
 // Gas in a closed box shaken vertically under gravity: no sphere leaves, no overlap, and the
 // momentum the walls receive balances gravity and the gas's momentum change exactly.
 TEST_F(WallTest, ShakenBoxMomentumBalanceAndContainment)
