@@ -22,36 +22,16 @@ static Pair *pair_hardsphere_creator(LAMMPS *lmp)
   return new PairHardsphere(lmp);
 }
 
-static Fix *fix_nve_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
+// fixes and computes share one constructor signature
+template <class Style, class Base> static Base *creator(LAMMPS *lmp, int argc, char **argv)
 {
-  return new FixNVEHardsphere(lmp, argc, argv);
-}
-
-static Fix *fix_msd_origins_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixMSDOrigins(lmp, argc, argv);
-}
-
-static Fix *fix_strings_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixStrings(lmp, argc, argv);
-}
-
-static Compute *compute_psi6_atom_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new ComputePsi6Atom(lmp, argc, argv);
-}
-
-static Fix *fix_wall_hardsphere_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixWallHardsphere(lmp, argc, argv);
+  return new Style(lmp, argc, argv);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
-  lammpsplugin_t plugin;
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
-
+  lammpsplugin_t plugin;
   plugin.version = LAMMPS_VERSION;
   plugin.author = "The HARDSPHERE developers";
   plugin.handle = handle;
@@ -62,30 +42,28 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.creator.v1 = (lammpsplugin_factory1 *) &pair_hardsphere_creator;
   (*register_plugin)(&plugin, lmp);
 
-  plugin.style = "fix";
-  plugin.name = "nve/hardsphere";
-  plugin.info = "hard-sphere event-driven integrator (HARDSPHERE)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_nve_hardsphere_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "wall/hardsphere";
-  plugin.info = "hard walls for fix nve/hardsphere: planes, boxes, cylinders (HARDSPHERE)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_wall_hardsphere_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "msd/origins";
-  plugin.info = "MSD over all time origins, non-Gaussian parameter (HARDSPHERE)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_msd_origins_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "strings";
-  plugin.info = "Donati strings of mobile particles over a lag (HARDSPHERE)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &fix_strings_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.style = "compute";
-  plugin.name = "psi6/atom";
-  plugin.info = "bond-orientational order psi6 and grain boundaries (HARDSPHERE)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &compute_psi6_atom_creator;
-  (*register_plugin)(&plugin, lmp);
+  struct Entry {
+    const char *style, *name, *info;
+    lammpsplugin_factory2 *create;
+  };
+  const Entry entries[] = {
+      {"fix", "nve/hardsphere", "hard-sphere event-driven integrator (HARDSPHERE)",
+       (lammpsplugin_factory2 *) &creator<FixNVEHardsphere, Fix>},
+      {"fix", "wall/hardsphere",
+       "hard walls for fix nve/hardsphere: planes, boxes, cylinders, disks, tubes (HARDSPHERE)",
+       (lammpsplugin_factory2 *) &creator<FixWallHardsphere, Fix>},
+      {"fix", "msd/origins", "MSD over all time origins, non-Gaussian parameter (HARDSPHERE)",
+       (lammpsplugin_factory2 *) &creator<FixMSDOrigins, Fix>},
+      {"fix", "strings", "Donati strings of mobile particles over a lag (HARDSPHERE)",
+       (lammpsplugin_factory2 *) &creator<FixStrings, Fix>},
+      {"compute", "psi6/atom", "bond-orientational order psi6 and grain boundaries (HARDSPHERE)",
+       (lammpsplugin_factory2 *) &creator<ComputePsi6Atom, Compute>},
+  };
+  for (const Entry &e : entries) {
+    plugin.style = e.style;
+    plugin.name = e.name;
+    plugin.info = e.info;
+    plugin.creator.v2 = e.create;
+    (*register_plugin)(&plugin, lmp);
+  }
 }

@@ -39,13 +39,10 @@ void Wall::init_tallies()
   active_.assign(ns, 1);
 }
 
-// Signed distance of the sphere surface from surface s (negative: overlapping the wall).
-double Wall::gap(int s, const double *x, double radius, double t) const
+// Signed distance of the sphere surface from surface s (negative: overlapping the wall), for a
+// sphere centre at y relative to the displaced surface point.
+double Wall::gap_at(const WallSurface &w, const double *y, double radius) const
 {
-  const WallSurface &w = surfaces[s];
-  double d[3];
-  displacement(t, d);
-  const double y[3] = {x[0] - d[0] - w.p[0], x[1] - d[1] - w.p[1], x[2] - d[2] - w.p[2]};
   const double z = dot3(w.n, y);
   double yp[3];
   perp(y, w.n, yp);
@@ -63,6 +60,15 @@ double Wall::gap(int s, const double *x, double radius, double t) const
       return std::sqrt(z * z + (r - w.radius) * (r - w.radius)) - radius;
   }
   return 1e300;
+}
+
+double Wall::gap(int s, const double *x, double radius, double t) const
+{
+  const WallSurface &w = surfaces[s];
+  double d[3];
+  displacement(t, d);
+  const double y[3] = {x[0] - d[0] - w.p[0], x[1] - d[1] - w.p[1], x[2] - d[2] - w.p[2]};
+  return gap_at(w, y, radius);
 }
 
 void Wall::begin_step(double, double)
@@ -420,7 +426,9 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   double best = -1.0;
   for (size_t s = 0; s < surfaces.size(); s++) {
     if (!active_[s]) continue;
-    const double gp = gap(static_cast<int>(s), x, radius, t0_ + t);
+    double y[3], u[3];
+    relative(surfaces[s], t, t, x, v, y, u);    // the wall state is cached for contact()
+    const double gp = gap_at(surfaces[s], y, radius);
     if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
     bool recheck;
     const double tc = contact(surfaces[s], t, tend, x, v, radius, recheck);

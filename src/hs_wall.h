@@ -103,6 +103,7 @@ class Wall : public EventSource {
             double &fp) const;
   bool valid(const WallSurface &s, int b, const double *y, double radius, bool at_once) const;
   bool polynomial(const WallSurface &s) const;
+  double gap_at(const WallSurface &s, const double *y, double radius) const;
   double contact(const WallSurface &s, double t, double tend, const double *x, const double *v,
                  double radius, bool &recheck) const;
   double search(const WallSurface &s, int b, double a, double end, double t, const double *x,

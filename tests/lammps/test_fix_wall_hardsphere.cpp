@@ -46,6 +46,14 @@ class WallTest : public LAMMPSFixture {
               "variable vx atom sin(id*12.9898)", "variable vy atom cos(id*78.233)",
               "variable vz atom sin(id*37.719+1.0)", "velocity all set v_vx v_vy v_vz"});
   }
+  // 75 unit spheres on a grid in the box [-1, 7]^3 (walls go at 0 and 6), e_n 0.8, e_t 0.5
+  void gas_in_box()
+  {
+    commands({"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+              "region b block -1 7 -1 7 -1 7", "create_box 1 b", "atom_modify sort 0 0.0"});
+    grid_gas(0.6, 5.4, 0.6, 3.0, 1.2, 1.0);
+    commands({"pair_style hardsphere", "pair_coeff 1 1 0.8 0.5"});
+  }
   // brute-force smallest pair gap relative to the contact distance
   double min_pair_gap()
   {
@@ -116,11 +124,8 @@ TEST_F(WallTest, CoefficientsFromParameterFile)
 // momentum the walls receive balances gravity and the gas's momentum change exactly.
 TEST_F(WallTest, ShakenBoxMomentumBalanceAndContainment)
 {
-  commands({"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
-            "region b block -1 7 -1 7 -1 7", "create_box 1 b", "atom_modify sort 0 0.0"});
-  grid_gas(0.6, 5.4, 0.6, 3.0, 1.2, 1.0);
-  commands({"pair_style hardsphere", "pair_coeff 1 1 0.8 0.5",
-            "fix hs all nve/hardsphere gravity 0 0 -1 vmin 1e-4",
+  gas_in_box();
+  commands({"fix hs all nve/hardsphere gravity 0 0 -1 vmin 1e-4",
             "fix box all wall/hardsphere 0.9 0.7 box 0 6 0 6 0 6 oscillate 0 0 1 0.1 1.0",
             "timestep 0.01", "run 0"});
   double p0[3], p1[3], mass;
@@ -340,10 +345,7 @@ TEST_F(WallTest, RestartKeepsPhaseAndProgress)
               "time 30",
               "timestep 0.01"});
   };
-  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -1 7 -1 7 -1 7",
-            "create_box 1 b", "atom_modify sort 0 0.0"});
-  grid_gas(0.6, 5.4, 0.6, 3.0, 1.2, 1.0);
-  commands({"pair_style hardsphere", "pair_coeff 1 1 0.8 0.5"});
+  gas_in_box();
   fixes();
   commands({"run 1000", "write_restart " + file, "run 1000"});
   auto straight = global_state(lmp);
@@ -371,11 +373,8 @@ TEST_F(WallTest, SameResultOnAnyRankCount)
   auto run = [&](LAMMPS_NS::LAMMPS *l) {
     LAMMPS_NS::LAMMPS *keep = lmp;
     lmp = l;
-    commands({"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
-              "region b block -1 7 -1 7 -1 7", "create_box 1 b", "atom_modify sort 0 0.0"});
-    grid_gas(0.6, 5.4, 0.6, 3.0, 1.2, 1.0);
-    commands({"pair_style hardsphere", "pair_coeff 1 1 0.8 0.5",
-              "fix hs all nve/hardsphere gravity 0 0 -1 vmin 1e-4",
+    gas_in_box();
+    commands({"fix hs all nve/hardsphere gravity 0 0 -1 vmin 1e-4",
               "fix box all wall/hardsphere 0.9 0.5 box 0 6 0 6 0 6 oscillate 0 0.3 1 0.1 0.7",
               "fix drum all wall/hardsphere 0.9 0.5 cylinder z 3 3 4.1 inside rotate 0.3",
               "timestep 0.01", "run 1500"});

@@ -71,6 +71,28 @@ void one_ball(EventEngine &e, double z, double R = 0.5)
   e.set_box(lo, hi, per);
 }
 
+// spheres at pos (3 per sphere), velocities uniform in [-1, 1) from rng, no spin, type 1, in
+// the non-periodic box [-5, 5]^2 x [-5, 6]; radius 0.5 and mass 1 (callers may change them)
+void load_spheres(EventEngine &e, const std::vector<double> &pos, std::mt19937_64 &rng)
+{
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = static_cast<int>(pos.size() / 3);
+  e.resize(n);
+  for (int i = 0; i < n; i++) {
+    for (int d = 0; d < 3; d++) {
+      e.x[3 * i + d] = pos[3 * i + d];
+      e.v[3 * i + d] = u(rng);
+      e.w[3 * i + d] = 0.0;
+    }
+    e.radius[i] = 0.5;
+    e.mass[i] = 1.0;
+    e.type[i] = 1;
+  }
+  const double lo[3] = {-5, -5, -5}, hi[3] = {5, 5, 6};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+}
+
 }    // namespace
 
 TEST(Root, QuadraticContactCases)
@@ -365,7 +387,6 @@ TEST(WallContainers, HoldSpheresFor1e6Steps)
   for (int scene = 0; scene < 3; scene++) {
     EventEngine eng;
     std::mt19937_64 rng(17 + scene);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
     std::vector<double> pos;
     for (double z = 1.0; z < 4.0; z += 1.1)
       for (double y = -1.65; y < 1.7; y += 1.1)
@@ -373,21 +394,12 @@ TEST(WallContainers, HoldSpheresFor1e6Steps)
           if (scene > 0 && x * x + y * y > 2.9 * 2.9) continue;
           pos.insert(pos.end(), {x, y, z});
         }
-    const int n = static_cast<int>(pos.size() / 3);
-    eng.resize(n);
+    load_spheres(eng, pos, rng);
+    const int n = eng.n;
     for (int i = 0; i < n; i++) {
-      for (int d = 0; d < 3; d++) {
-        eng.x[3 * i + d] = pos[3 * i + d];
-        eng.v[3 * i + d] = u(rng);
-        eng.w[3 * i + d] = 0.0;
-      }
       eng.radius[i] = (i % 4 == 0) ? 0.35 : 0.5;
       eng.mass[i] = std::pow(eng.radius[i], 3);
-      eng.type[i] = 1;
     }
-    const double lo[3] = {-5, -5, -5}, hi[3] = {5, 5, 6};
-    const bool per[3] = {false, false, false};
-    eng.set_box(lo, hi, per);
     CoeffTable coeffs;
     coeffs.resize(1);
     coeffs.en[3] = 0.7;
@@ -638,23 +650,9 @@ TEST(WallContainers, CappedTubeHoldsSpheres)
     for (double y = -1.1; y < 1.2; y += 1.1)
       for (double x = -1.1; x < 1.2; x += 1.1)
         if (x * x + y * y < 1.5 * 1.5) pos.insert(pos.end(), {x, y, z});
-  const int n = static_cast<int>(pos.size() / 3);
-  eng.resize(n);
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  for (int i = 0; i < n; i++) {
-    for (int d = 0; d < 3; d++) {
-      eng.x[3 * i + d] = pos[3 * i + d];
-      eng.v[3 * i + d] = uni(rng);
-      eng.w[3 * i + d] = 0.0;
-    }
-    eng.radius[i] = 0.5;
-    eng.mass[i] = 1.0;
-    eng.type[i] = 1;
-  }
-  const double lo[3] = {-5, -5, -5}, hi[3] = {5, 5, 6};
-  const bool per[3] = {false, false, false};
-  eng.set_box(lo, hi, per);
+  load_spheres(eng, pos, rng);
+  const int n = eng.n;
   CoeffTable coeffs;
   coeffs.resize(1);
   coeffs.en[3] = 0.8;
