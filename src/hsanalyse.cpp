@@ -177,6 +177,9 @@ int main(int argc, char **argv)
     // strings, sliding the origin over the run
     double dmax = 0.0;
     for (int i = 0; i < n; i++) dmax = std::max(dmax, 2.0 * t.radius[i]);
+    if (!t.has_radius && !opt.count("delta"))
+      return fail("strings: the file has no radius or diameter column; give --delta D (0.6 "
+                  "diameters in the file's length unit)");
     const double delta = num("delta", 0.6 * dmax);
     const double rstar = num("rstar", 0.0), fraction = num("fraction", 0.0);
     if (rstar <= 0.0 && fraction <= 0.0) return fail("strings need --rstar R or --fraction F");

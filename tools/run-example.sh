@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Main job: build what is needed (first run only) and run an example with the plugin.
-# Usage: tools/run-example.sh [example] [extra lmp args...]   (default example: cooling)
-# Set NP=2 to run on 2 MPI ranks.
+# Usage: tools/run-example.sh [example] [extra args...]   (default: seed_monolayer, the seed
+# study; its extra args go to examples/seed_monolayer/study.py, e.g. --full)
+# An example with a run.sh is run through it; otherwise its input deck runs with the extra
+# lmp args (HS_DECK_ONLY=1: the deck even when there is a run.sh, as run.sh itself does).
+# Set NP=2 to run a deck on 2 MPI ranks.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-name=${1:-cooling}
+name=${1:-seed_monolayer}
 [ $# -gt 0 ] && shift
+if [ -f "$here/examples/$name/run.sh" ] && [ -z "${HS_DECK_ONLY:-}" ]; then
+  exec bash "$here/examples/$name/run.sh" "$@"
+fi
 eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"
 dir=$here/examples/$name
 input=$(ls "$dir"/in.* | head -n 1)

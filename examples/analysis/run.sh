@@ -6,7 +6,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-bash "$root/tools/run-example.sh" analysis
+HS_DECK_ONLY=1 bash "$root/tools/run-example.sh" analysis
 ana=$root/build/hsanalyse
 cd "$here"
 "$ana" psi6 traj.dump > psi6.txt

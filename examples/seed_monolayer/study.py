@@ -1,0 +1,550 @@
+#!/usr/bin/python3
+"""The shaken bidisperse monolayer study of Murdoch et al. 2012 (Icarus 219, 321), run with
+LAMMPS and the HARDSPHERE plugin, analysed with hsanalyse, summarised and plotted.
+
+Usage (from anywhere; tools/run-example.sh seed_monolayer runs the default):
+
+    study.py [--full] [--study NAME ...] [--np N] [--out DIR] [--T SECONDS]
+
+Studies (Table 5 and sections 5-6 of the paper):
+    baseline     small-particle concentrations 3, 5, 7, 10 % (default run: 3 and 10 %)
+    restitution  the restitution sets of Table 5 (10 %), MSD regimes (Fig. 8)
+    timestep     130 to 6500 steps to fall one diameter (10 %)
+    gravity      external gravity 0.01 to 10 g (10 %; Fig. 11)
+    selfgravity  no external gravity, inter-particle gravity, density swept to 1e14 kg/m^3
+                 (Fig. 12; needs fix gravity/tree)
+
+Independent runs go --jobs at a time (default: the cores divided by --np). Without --full the
+default is the baseline at 3 % and 10 % for 4 s of shaking (a few minutes on
+2 cores); --full runs every concentration for 40 s, as the paper. --study selects studies (each
+at the chosen duration). Every run writes its LAMMPS log, trajectory and analyses under
+OUT/<run>/; the study writes OUT/summary.csv, OUT/summary.md and PNG plots.
+"""
+import argparse
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+G0 = 9.8
+
+# Table 2 of the paper: small-particle share of the covered area (%), total coverage (%),
+# number of particles
+TABLE2 = {3: (2.91, 83.76, 1247), 5: (4.84, 83.85, 1277), 7: (6.89, 83.83, 1307),
+          10: (10.16, 83.63, 1352)}
+
+# Table 5: (steps per fall, particle e_n, particle e_t, wall e_n, wall e_t); the baseline first
+TABLE5 = [(130, 0.5, 0.9, 0.9, 0.9), (130, 0.1, 0.1, 0.1, 0.1), (130, 0.5, 0.5, 0.5, 0.5),
+          (130, 0.9, 0.9, 0.9, 0.9), (130, 0.5, 0.1, 0.1, 0.1), (130, 0.9, 0.1, 0.1, 0.1),
+          (130, 0.1, 0.5, 0.5, 0.5), (130, 1.0, 0.5, 0.5, 0.5), (130, 0.1, 0.9, 0.9, 0.9),
+          (130, 0.1, 0.5, 0.1, 0.1), (130, 0.1, 0.9, 0.1, 0.1), (130, 0.5, 0.1, 0.5, 0.5),
+          (130, 0.5, 1.0, 0.5, 0.5), (130, 0.9, 0.1, 0.9, 0.9), (130, 0.9, 0.5, 0.9, 0.9),
+          (130, 0.1, 0.1, 0.5, 0.1), (130, 0.1, 0.1, 0.9, 0.1), (130, 0.5, 0.5, 0.1, 0.5),
+          (130, 0.5, 0.5, 1.0, 0.5), (130, 0.9, 0.9, 0.1, 0.9), (130, 0.9, 0.9, 0.5, 0.9),
+          (130, 0.1, 0.1, 0.1, 0.5), (130, 0.1, 0.1, 0.1, 0.9)]
+# Fig. 8: the two extreme cases A (cage broken early) and B (jammed longer)
+CASE_A = (0.1, 0.5, 0.5, 0.5)
+CASE_B = (0.9, 0.9, 0.9, 0.9)
+# time steps per vibration cycle (dt = 1/(125 ncycle)); steps to fall one large diameter
+# from rest = sqrt(2 * 3 mm / g) * 125 * ncycle: 40 -> 124, 210 -> 650, 420 -> 1300,
+# 1050 -> 3250, 2100 -> 6500
+NCYCLES = [40, 210, 420, 1050, 2100]
+GRAVITIES = [0.01, 0.1, 0.5, 1.0, 2.0, 5.0, 10.0]  # in units of 9.8 m/s^2
+DENSITIES = [7e3, 1e6, 1e8, 1e10, 1e12, 1e13, 1e14]
+
+
+def counts(conc):
+    """Numbers of large and small spheres for a concentration of Table 2: the small share of
+    the covered area and the total coverage of the 100 mm x 100 mm box as the paper gives
+    them."""
+    cs, cov, _ = TABLE2[conc]
+    covered = cov / 100.0 * 0.1 * 0.1
+    nsmall = round(cs / 100.0 * covered / (math.pi * 0.001**2))
+    nlarge = round((1 - cs / 100.0) * covered / (math.pi * 0.0015**2))
+    return nlarge, nsmall
+
+
+def coeff_file(path, en, et, wen, wet):
+    with open(path, "w") as f:
+        f.write("# written by study.py: particles e_n e_t, walls e_n e_t\n")
+        f.write(f"steel steel {en} {et}\nsteel wall {wen} {wet}\n")
+
+
+class Runner:
+    def __init__(self, args):
+        self.args = args
+        self.out = os.path.abspath(args.out)
+        os.makedirs(self.out, exist_ok=True)
+        env = subprocess.run(["bash", os.path.join(ROOT, "tools", "build.sh"),
+                              os.path.join(ROOT, "build")], capture_output=True, text=True)
+        if env.returncode != 0:
+            sys.exit(env.stdout + env.stderr)
+        kv = dict(l.split("=", 1) for l in env.stdout.splitlines() if "=" in l)
+        self.lmp = os.path.join(kv["LAMMPS_PREFIX"], "bin", "lmp")
+        self.plugin = os.path.join(kv["HARDSPHERE_BUILD"], "hardsphereplugin.so")
+        self.hsanalyse = os.path.join(kv["HARDSPHERE_BUILD"], "hsanalyse")
+        self.rows = []
+        self.t0 = time.time()
+
+    def lammps(self, deck, rundir, variables, log):
+        cmd = []
+        if self.args.np > 1:
+            cmd = ["mpirun", "-np", str(self.args.np), "--oversubscribe"]
+            if os.geteuid() == 0:
+                cmd.append("--allow-run-as-root")
+        cmd += [self.lmp, "-in", os.path.join(HERE, deck), "-log", log, "-screen", "none",
+                "-var", "hsplugin", self.plugin]
+        for k, v in variables.items():
+            cmd += ["-var", k, str(v)]
+        t = time.time()
+        r = subprocess.run(cmd, cwd=rundir, capture_output=True, text=True)
+        if r.returncode != 0:
+            tail = open(os.path.join(rundir, log)).read().splitlines()[-5:] if os.path.exists(
+                os.path.join(rundir, log)) else []
+            sys.exit(f"LAMMPS failed in {rundir} ({deck}):\n" + "\n".join(tail) + r.stderr)
+        return time.time() - t
+
+    def prepare(self, conc, seed):
+        """The prepared monolayer of one concentration (reused by every run that needs it)."""
+        d = os.path.join(self.out, "prepare", f"c{conc:02d}_s{seed}")
+        os.makedirs(d, exist_ok=True)
+        restart = os.path.join(d, "prepared.restart")
+        if not os.path.exists(restart):
+            nl, ns = counts(conc)
+            print(f"[{self.clock()}] preparing {conc} %: {nl} large + {ns} small spheres",
+                  flush=True)
+            self.lammps("in.prepare", d, {"nlarge": nl, "nsmall": ns, "seed": seed,
+                                          "coeffs": os.path.join(ROOT, "potentials",
+                                                                 "murdoch2012.hardsphere"),
+                                          "out": restart}, "log.prepare")
+        return restart
+
+    def clock(self):
+        s = int(time.time() - self.t0)
+        return f"{s // 60:3d}:{s % 60:02d}"
+
+    def shake(self, name, conc=10, seed=2012, coeffs=(0.5, 0.9, 0.9, 0.9), ncycle=40, fps=125,
+              gz=G0, rho=7000.0, selfgrav=0, T=None, study="baseline"):
+        T = T if T is not None else self.args.T
+        d = os.path.join(self.out, name)
+        os.makedirs(d, exist_ok=True)
+        restart = self.prepare(conc, seed)
+        cf = os.path.join(d, "coeffs.hardsphere")
+        coeff_file(cf, *coeffs)
+        print(f"[{self.clock()}] {name}: {T} s of shaking", flush=True)
+        wall = self.lammps("in.shake", d, {"restart": restart, "coeffs": cf, "T": T,
+                                           "ncycle": ncycle, "fps": fps, "gz": gz, "rho": rho,
+                                           "selfgrav": selfgrav, "tspeed": min(T, 5.0)},
+                           "log.shake")
+        row = dict(run=name, study=study, conc=conc, c_small=TABLE2[conc][0], seed=seed,
+                   en=coeffs[0], et=coeffs[1], wall_en=coeffs[2], wall_et=coeffs[3],
+                   ncycle=ncycle, steps_per_fall=round(math.sqrt(2 * 0.003 / G0) * 125 * ncycle),
+                   fps=fps, g=gz / G0, rho=rho, T=T, wall_s=round(wall, 1), ranks=self.args.np)
+        row.update(self.analyse(d, fps))
+        return row
+
+    def hs(self, d, outname, *args):
+        with open(os.path.join(d, outname), "w") as f:
+            r = subprocess.run([self.hsanalyse, *args], cwd=d, stdout=f, stderr=subprocess.PIPE,
+                               text=True)
+        if r.returncode != 0:
+            sys.exit(f"hsanalyse {' '.join(args)} failed in {d}: {r.stderr}")
+
+    def analyse(self, d, fps):
+        """Grain boundaries, MSD and cage breaking, van Hove r*, strings, speeds."""
+        res = {}
+        self.hs(d, "psi6.txt", "psi6", "traj.dump")
+        psi = np.loadtxt(os.path.join(d, "psi6.txt"), ndmin=2)
+        # the paper measures the grain-boundary coverage about once per second
+        every = max(1, int(round(fps)))
+        gb = psi[::every, 3]
+        res["gb_coverage_mean"] = float(np.mean(gb))
+        res["gb_coverage_std"] = float(np.std(gb))
+        res["gb_small_share"] = float(np.mean(psi[::every, 4]))
+        res["psi6_mean"] = float(np.mean(psi[::every, 2]))
+        nfr = psi.shape[0]
+        self.hs(d, "psi6_first.txt", "psi6-atom", "traj.dump", "--frame", "0")
+        self.hs(d, "psi6_last.txt", "psi6-atom", "traj.dump", "--frame", str(nfr - 1))
+        self.hs(d, "msd.txt", "msd", "traj.dump", "--plane", "z", "--lags", "all")
+        msd = np.loadtxt(os.path.join(d, "msd.txt"), ndmin=2)
+        dt_frame = 1.0 / fps
+        lag = msd[:, 0]
+        t = lag * dt_frame
+        # t*: the peak of alpha2 among lags from tmin_star to a third of the run (the paper: the
+        # cage-breaking time scale). Shorter lags are left out: the rattling of a sphere in its
+        # cage over a few vibration cycles is strongly non-Gaussian too (alpha2 peaks at one
+        # cycle), unrelated to cage breaking. The plateau: the smallest local log-log slope of
+        # the MSD before t*.
+        lo = max(1, int(round(self.args.tmin_star * fps)))
+        ok = (lag >= lo) & (lag <= max(lo + 1, nfr // 3))
+        k = np.argmax(np.where(ok, msd[:, 4], -np.inf))
+        tstar = int(lag[k])
+        res["tstar_s"] = float(t[k])
+        res["alpha2_peak"] = float(msd[k, 4])
+        pos = lag > 0
+        lt, lm = np.log(t[pos]), np.log(np.maximum(msd[pos, 2], 1e-300))
+        slope = np.gradient(lm, lt) if len(lt) > 2 else np.zeros_like(lt)
+        sm = np.convolve(slope, np.ones(5) / 5, mode="same") if len(slope) > 5 else slope
+        upto = max(1, np.searchsorted(t[pos], 2 * t[k]))
+        j = int(np.argmin(sm[:upto]))
+        res["plateau_t_s"] = float(t[pos][j])
+        res["plateau_slope"] = float(sm[j])
+        res["msd_plateau_mm2"] = float(msd[pos][j, 2] * 1e6)
+        i1 = np.argmin(abs(t - 1.0))
+        res["msd_1s_mm2"] = float(msd[i1, 2] * 1e6)
+        self.hs(d, "vanhove.txt", "vanhove", "traj.dump", "--plane", "z", "--lag", str(tstar))
+        head = open(os.path.join(d, "vanhove.txt")).readline()
+        rstar = float(head.split("r* = ")[1].split(")")[0])
+        res["rstar_mm"] = rstar * 1e3
+        if rstar > 0:
+            self.hs(d, "strings.txt", "strings", "traj.dump", "--plane", "z", "--lag",
+                    str(tstar), "--rstar", repr(rstar))
+            self.hs(d, "strings_hist.txt", "strings", "traj.dump", "--plane", "z", "--lag",
+                    str(tstar), "--rstar", repr(rstar), "--histogram", "1")
+            st = np.loadtxt(os.path.join(d, "strings.txt"), ndmin=2)
+            res["mobile_per_frame"] = float(np.mean(st[:, 2]))
+            res["strings_per_frame"] = float(np.mean(st[:, 3]))
+            res["strings_ge2_per_frame"] = float(np.mean(st[:, 4]))
+            res["strings_ge2_sem"] = float(np.std(st[:, 4]) / math.sqrt(len(st)))
+            res["string_len_number"] = float(np.mean(st[:, 5]))
+            # with singletons (the Berardi analysis) and without
+            w = st[:, 4] > 0
+            res["string_len_ge2"] = float(np.average(st[w, 7], weights=st[w, 4])) if w.any() \
+                else 0.0
+            res["string_len_weight"] = float(np.mean(st[:, 6]))
+        res.update(self.speeds(d))
+        log = open(os.path.join(d, "log.shake")).read()
+        for line in log.splitlines():
+            if line.startswith("SHAKE:"):
+                f = [int(float(p.split()[0])) for p in line.split(",")[1:6]]
+                res.update(collisions=f[0], plate_contacts=f[1], elastic_tc=f[2],
+                           elastic_vmin=f[3], elastic_maxevents=f[4])
+        return res
+
+    def speeds(self, d):
+        """Mean horizontal speed of tracer spheres by the four methods of the paper's Table 4:
+        A instantaneous, B 1250 fps, C 125 fps, D 125 fps smoothed over 0.1 s."""
+        fr = read_dump(os.path.join(d, "tracer.dump"))
+        steps = np.array([f[0] for f in fr])
+        if len(steps) < 2:
+            return {}
+        data = np.array([f[1] for f in fr])  # frame, atom, column
+        cols = fr[0][2]
+        x, y = data[:, :, cols.index("x")], data[:, :, cols.index("y")]
+        vx, vy = data[:, :, cols.index("vx")], data[:, :, cols.index("vy")]
+        step_dt = self.step_dt(d)
+        out = {}
+        inst = np.hypot(vx, vy)
+        per = {"A": inst.mean(axis=0)}
+        for key, rate in (("B", 1250), ("C", 125)):
+            n = int(round(1.0 / (rate * step_dt)))
+            xs, ys = x[::n], y[::n]
+            per[key] = (np.hypot(np.diff(xs, axis=0), np.diff(ys, axis=0)) * rate).mean(axis=0)
+        n = int(round(1.0 / (125 * step_dt)))
+        xs, ys = x[::n], y[::n]
+        w = int(round(0.1 * 125))
+        if len(xs) > 2 * w:
+            ker = np.ones(w) / w
+            xsm = np.array([np.convolve(xs[:, a], ker, mode="valid") for a in range(xs.shape[1])]).T
+            ysm = np.array([np.convolve(ys[:, a], ker, mode="valid") for a in range(ys.shape[1])]).T
+            per["D"] = (np.hypot(np.diff(xsm, axis=0), np.diff(ysm, axis=0)) * 125).mean(axis=0)
+        for key, v in per.items():
+            out[f"speed_{key}_one_mm_s"] = float(v[0] * 1e3)
+            out[f"speed_{key}_mean_mm_s"] = float(v.mean() * 1e3)
+        return out
+
+    def step_dt(self, d):
+        dt = None
+        for line in open(os.path.join(d, "log.shake")):
+            w = line.split()
+            if len(w) == 2 and w[0] == "timestep":
+                try:
+                    dt = float(w[1])
+                except ValueError:
+                    pass
+        if dt is None:
+            raise RuntimeError("no time step in log.shake")
+        return dt
+
+    def write_summary(self):
+        keys = []
+        for r in self.rows:
+            keys += [k for k in r if k not in keys]
+        with open(os.path.join(self.out, "summary.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            for r in self.rows:
+                w.writerow(r)
+
+
+def read_dump(path):
+    """Frames of a LAMMPS text dump: (step, rows sorted by id, column names)."""
+    frames = []
+    with open(path) as f:
+        lines = f.read().splitlines()
+    i = 0
+    while i < len(lines):
+        step = int(lines[i + 1])
+        n = int(lines[i + 3])
+        cols = lines[i + 8].split()[2:]
+        rows = np.array([l.split() for l in lines[i + 9:i + 9 + n]], dtype=float)
+        rows = rows[np.argsort(rows[:, 0])]
+        frames.append((step, rows, cols))
+        i += 9 + n
+    return frames
+
+
+# ---------------------------------------------------------------------------------------------
+# summary and plots
+
+PAPER = {
+    "Table 4 speeds (mm/s)": "A 9.9, B 8.5, C 4.4, D 2.0",
+    "Fig. 6": "grain-boundary coverage rises with small-particle concentration",
+    "Figs. 9-10": "strings grow in number and length with concentration",
+    "Fig. 11": "strings shrink in number and length as external gravity rises",
+}
+
+
+def claims(rows):
+    """The paper's qualitative claims, checked on the runs at hand (None: not run)."""
+    out = []
+    base = sorted([r for r in rows if r["study"] == "baseline"], key=lambda r: r["conc"])
+
+    def trend(rs, key, x, sign):
+        if len(rs) < 2 or any(key not in r for r in rs):
+            return None, "not run"
+        v = [r[key] for r in rs]
+        ok = sign * (v[-1] - v[0]) > 0
+        return ok, ", ".join(f"{r[x]:g}: {r[key]:.3g}" for r in rs)
+
+    for key, what in (("gb_coverage_mean", "grain-boundary coverage rises with concentration"),
+                      ("strings_ge2_per_frame", "strings (2 or more) per frame rise with "
+                                                "concentration"),
+                      ("string_len_ge2", "mean string length (2 or more) rises with "
+                                         "concentration")):
+        ok, vals = trend(base, key, "conc", +1)
+        out.append((what, ok, vals))
+    grav = sorted([r for r in rows if r["study"] == "gravity"], key=lambda r: r["g"])
+    for key, what in (("strings_ge2_per_frame", "strings per frame fall as external gravity "
+                                                "rises"),
+                      ("string_len_ge2", "mean string length falls as external gravity rises")):
+        ok, vals = trend(grav, key, "g", -1)
+        out.append((what, ok, vals))
+    sp = [r for r in rows if "speed_D_mean_mm_s" in r]
+    if sp:
+        r = sp[0]
+        v = [r[f"speed_{k}_mean_mm_s"] for k in "ABCD"]
+        out.append(("the sampled speed falls with the frame interval and smoothing (A > B > C > "
+                    "D, Table 4)", v[0] > v[1] > v[2] > v[3],
+                    ", ".join(f"{k} {x:.2f}" for k, x in zip("ABCD", v)) + " mm/s"))
+    return out
+
+
+def write_markdown(out, rows):
+    keys = ["run", "conc", "T", "en", "et", "wall_en", "wall_et", "steps_per_fall", "g", "rho",
+            "gb_coverage_mean", "gb_coverage_std", "tstar_s", "rstar_mm",
+            "strings_ge2_per_frame", "string_len_ge2", "string_len_number", "msd_1s_mm2",
+            "collisions", "wall_s"]
+    lines = ["# Shaken bidisperse monolayer (Murdoch et al. 2012): summary", "",
+             "Every run of this study; all numbers from hsanalyse on the run's trajectory "
+             "(grain boundaries: |psi6| < 0.7, sampled once per second; t*: peak of alpha2; r*: "
+             "last crossing of the van Hove function with its Gaussian; strings of 2 or more "
+             "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
+             "covered area), shaking time (s), restitution, steps to fall one diameter, "
+             "gravity (g), density (kg/m^3), grain-boundary coverage (mean, std over time), t* "
+             "(s), r* (mm), strings per frame, mean string length, MSD at 1 s (mm^2), "
+             "collisions, wall-clock time (s).", "",
+             "| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    for r in rows:
+        cells = []
+        for k in keys:
+            v = r.get(k, "")
+            cells.append(f"{v:.4g}" if isinstance(v, float) else str(v))
+        lines.append("| " + " | ".join(cells) + " |")
+    sp = [r for r in rows if "speed_A_mean_mm_s" in r]
+    if sp:
+        lines += ["", "## Mean horizontal speed by four methods (Table 4)", "",
+                  "Tracer spheres over the first 5 s (or the run): A instantaneous, B 1250 fps, "
+                  "C 125 fps, D 125 fps with positions smoothed over 0.1 s. The paper's one "
+                  "particle: " + PAPER["Table 4 speeds (mm/s)"] + ".", "",
+                  "| run | one particle A, B, C, D (mm/s) | tracer mean A, B, C, D (mm/s) |",
+                  "|---|---|---|"]
+        for r in sp:
+            one = ", ".join(f"{r.get(f'speed_{k}_one_mm_s', float('nan')):.2f}" for k in "ABCD")
+            mean = ", ".join(f"{r.get(f'speed_{k}_mean_mm_s', float('nan')):.2f}" for k in "ABCD")
+            lines.append(f"| {r['run']} | {one} | {mean} |")
+    lines += ["", "## The paper's qualitative claims", "", "| claim | holds | values |",
+              "|---|---|---|"]
+    for what, ok, vals in claims(rows):
+        lines.append(f"| {what} | {'not run' if ok is None else ('yes' if ok else 'NO')} | "
+                     f"{vals} |")
+    open(os.path.join(out, "summary.md"), "w").write("\n".join(lines) + "\n")
+    with open(os.path.join(out, "claims.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["claim", "holds", "values"])
+        for what, ok, vals in claims(rows):
+            w.writerow([what, "" if ok is None else int(ok), vals])
+
+
+def plots(out, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    for r in rows:
+        d = os.path.join(out, r["run"])
+        fr = read_dump(os.path.join(d, "traj.dump"))
+        fig, ax = plt.subplots(1, 2, figsize=(12, 5.6))
+        for a, (k, title, fname) in zip(ax, ((0, "initial positions (Fig. 4)", "psi6_first.txt"),
+                                            (-1, "end of the run (Figs. 3, 5)", "psi6_last.txt"))):
+            step, rows_, cols = fr[k]
+            psi = np.loadtxt(os.path.join(d, fname), ndmin=2)
+            p = dict(zip(psi[:, 0].astype(int), psi[:, 1]))
+            x, y = rows_[:, cols.index("x")] * 1e3, rows_[:, cols.index("y")] * 1e3
+            typ = rows_[:, cols.index("type")]
+            c = [p[int(i)] for i in rows_[:, 0]]
+            sc = a.scatter(x, y, c=c, s=np.where(typ == 1, 9, 4), cmap="gray_r", vmin=0, vmax=1)
+            sm = typ == 2
+            a.scatter(x[sm], y[sm], marker="x", c="red", s=10, lw=0.7, label="small (2 mm)")
+            a.set_aspect("equal")
+            a.set_xlabel("x (mm)")
+            a.set_ylabel("y (mm)")
+            a.set_title(f"{r['run']}: |psi6|, {title}")
+            a.legend(loc="upper right", fontsize=7)
+        fig.colorbar(sc, ax=ax, shrink=0.8, label="|psi6| (grain boundary < 0.7)")
+        fig.savefig(os.path.join(d, "psi6_maps.png"), dpi=110)
+        plt.close(fig)
+
+    base = sorted([r for r in rows if r["study"] == "baseline"], key=lambda r: r["conc"])
+    if base:
+        fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
+        c = [r["c_small"] for r in base]
+        ax[0].errorbar(c, [100 * r["gb_coverage_mean"] for r in base],
+                       yerr=[100 * r["gb_coverage_std"] for r in base], fmt="o-")
+        ax[0].set_xlabel("small-particle concentration (% of covered area)")
+        ax[0].set_ylabel("grain-boundary coverage (%)")
+        ax[0].set_title("Fig. 6")
+        ax[1].errorbar(c, [r.get("strings_ge2_per_frame", np.nan) for r in base],
+                       yerr=[r.get("strings_ge2_sem", 0) for r in base], fmt="o-")
+        ax[1].set_xlabel("small-particle concentration (%)")
+        ax[1].set_ylabel("strings (>= 2 particles) per frame")
+        ax[1].set_title("Fig. 9")
+        ax[2].plot(c, [r.get("string_len_ge2", np.nan) for r in base], "o-", label=">= 2")
+        ax[2].plot(c, [r.get("string_len_number", np.nan) for r in base], "s--",
+                   label="with single particles")
+        ax[2].set_xlabel("small-particle concentration (%)")
+        ax[2].set_ylabel("mean string length (particles)")
+        ax[2].set_title("Fig. 10")
+        ax[2].legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "concentration.png"), dpi=110)
+        plt.close(fig)
+
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+    for r in rows:
+        if r["study"] not in ("baseline", "restitution"):
+            continue
+        m = np.loadtxt(os.path.join(out, r["run"], "msd.txt"), ndmin=2)
+        m = m[m[:, 0] > 0]
+        t = m[:, 0] / r["fps"]
+        label = f"{r['run']} (e_n {r['en']}, e_t {r['et']}, walls {r['wall_en']}, {r['wall_et']})"
+        ax[0].loglog(t, m[:, 2] * 1e6, label=label)
+        ax[1].semilogx(t, m[:, 4], label=r["run"])
+    ax[0].set_xlabel("lag (s)")
+    ax[0].set_ylabel("MSD (mm^2)")
+    ax[0].set_title("MSD over all time origins (Fig. 8)")
+    ax[0].legend(fontsize=6)
+    ax[1].set_xlabel("lag (s)")
+    ax[1].set_ylabel("alpha2 (2d)")
+    ax[1].set_title("non-Gaussian parameter: its peak is t*")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "msd.png"), dpi=110)
+    plt.close(fig)
+
+    for study, key, label, fname in (("gravity", "g", "external gravity (g)", "gravity.png"),
+                                     ("selfgravity", "rho", "particle density (kg/m^3)",
+                                      "density.png")):
+        rs = sorted([r for r in rows if r["study"] == study], key=lambda r: r[key])
+        if not rs:
+            continue
+        fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+        x = [r[key] for r in rs]
+        ax[0].errorbar(x, [r.get("strings_ge2_per_frame", np.nan) for r in rs],
+                       yerr=[r.get("strings_ge2_sem", 0) for r in rs], fmt="o-")
+        ax[1].plot(x, [r.get("string_len_ge2", np.nan) for r in rs], "o-")
+        for a in ax:
+            a.set_xscale("log")
+            a.set_xlabel(label)
+        ax[0].set_ylabel("strings per frame")
+        ax[1].set_ylabel("mean string length")
+        fig.suptitle("Fig. 11" if study == "gravity" else "Fig. 12")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, fname), dpi=110)
+        plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--full", action="store_true", help="the paper's study: 40 s per run, "
+                    "every concentration and sweep")
+    ap.add_argument("--study", nargs="*", default=None,
+                    choices=["baseline", "restitution", "timestep", "gravity", "selfgravity"])
+    ap.add_argument("--conc", nargs="*", type=int, default=None, choices=sorted(TABLE2))
+    ap.add_argument("--T", type=float, default=None, help="seconds of shaking per run")
+    ap.add_argument("--np", type=int, default=1, help="MPI ranks per LAMMPS run")
+    ap.add_argument("--jobs", type=int, default=None,
+                    help="runs at the same time (default: cores / ranks per run)")
+    ap.add_argument("--seed", type=int, default=2012)
+    ap.add_argument("--tmin-star", type=float, default=0.25,
+                    help="shortest lag (s) searched for the alpha2 peak t*")
+    ap.add_argument("--out", default=os.path.join(HERE, "out"))
+    args = ap.parse_args()
+    if args.jobs is None:
+        args.jobs = max(1, (os.cpu_count() or 1) // args.np)
+    if args.T is None:
+        args.T = 40.0 if args.full else 4.0
+    studies = args.study if args.study is not None else (
+        ["baseline", "restitution", "timestep", "gravity"] if args.full else ["baseline"])
+    concs = args.conc or ([3, 5, 7, 10] if args.full else [3, 10])
+    R = Runner(args)
+    specs = []
+    for study in studies:
+        if study == "baseline":
+            specs += [dict(name=f"baseline_c{c:02d}", conc=c) for c in concs]
+        elif study == "restitution":
+            specs += [dict(name=f"restitution_{k:02d}", coeffs=(en, et, wen, wet), study=study)
+                      for k, (_, en, et, wen, wet) in enumerate(TABLE5[1:], start=1)]
+        elif study == "timestep":
+            specs += [dict(name=f"timestep_{n}", ncycle=n, study=study) for n in NCYCLES[1:]]
+        elif study == "gravity":
+            specs += [dict(name=f"gravity_{g:g}g", gz=g * G0, study=study) for g in GRAVITIES]
+        elif study == "selfgravity":
+            specs += [dict(name=f"selfgravity_{rho:.0e}", gz=0.0, rho=rho, selfgrav=1,
+                           study=study) for rho in DENSITIES]
+    print(f"seed study: {', '.join(studies)}: {len(specs)} runs of {args.T} s of shaking, "
+          f"{args.jobs} at a time on {args.np} rank(s) each; output in {R.out}", flush=True)
+    # the prepared monolayers first (one per concentration), then the runs
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        list(pool.map(lambda c: R.prepare(c, args.seed),
+                      sorted({s.get("conc", 10) for s in specs})))
+        for row in pool.map(lambda s: R.shake(seed=args.seed, **s), specs):
+            R.rows.append(row)
+            R.write_summary()
+    write_markdown(R.out, R.rows)
+    plots(R.out, R.rows)
+    print(open(os.path.join(R.out, "summary.md")).read())
+    print(f"SEED: {len(R.rows)} runs in {R.clock().strip()}; summary in "
+          f"{os.path.join(R.out, 'summary.md')}, plots in {R.out}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
