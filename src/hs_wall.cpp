@@ -390,7 +390,14 @@ double Wall::contact(const WallSurface &s, double t, double tend, const double *
     while (start < tend) {
       // pieces between the kinks of the motion (a translation that stops)
       const double k = motion.kink(t0_ + start - origin, t0_ + tend - origin);
-      const double end = std::min(tend, k + origin - t0_);
+      double end = std::min(tend, k + origin - t0_);
+      if (!(end > start)) {
+        // the kink lies at start within round-off (the conversion between the motion's clock
+        // and the step's): the piece after it starts here. Without this the loop would not
+        // advance and a translation that stops within the step would hang the run.
+        end = std::min(tend, motion.kink(k, t0_ + tend - origin) + origin - t0_);
+        if (!(end > start)) end = tend;
+      }
       bool rc = false;
       const double tc = search(s, b, start, end, t, x, v, radius, rc);
       if (tc >= 0.0) {

@@ -43,6 +43,13 @@ add_test(NAME example_vibrated_ball
      END { if (!found || (m - p) > 1e-4 || (p - m) > 1e-4 || n < per - 1 || n > per + 1) exit 1 }")
 set_tests_properties(example_vibrated_ball PROPERTIES LABELS examples TIMEOUT 300)
 
+# The seed study's decks (examples/seed_monolayer) on a small bed, against reference averages
+# whose tolerances a change of the particles' e_n from 0.5 to 0.7 must break
+add_test(NAME regression_seed_monolayer
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/seed_regression.py
+    $<TARGET_FILE:LAMMPS::lmp> $<TARGET_FILE:hardsphereplugin>)
+set_tests_properties(regression_seed_monolayer PROPERTIES LABELS examples TIMEOUT 600)
+
 # The LAMMPS styles and the offline analyser give the same numbers on the same trajectory
 add_test(NAME analyser_identical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyser/check_identical.sh $<TARGET_FILE:LAMMPS::lmp>

@@ -10,6 +10,8 @@ Studies (Table 5 and sections 5-6 of the paper):
     baseline     small-particle concentrations 3, 5, 7, 10 % (default run: 3 and 10 %)
     restitution  the restitution sets of Table 5 (10 %), MSD regimes (Fig. 8)
     timestep     130 to 6500 steps to fall one diameter (10 %)
+    tc           the TC-model time 1e-5 (default) down to 3e-7 s (10 %): how much the
+                 collisions made elastic in dense clusters matter
     gravity      external gravity 0.01 to 10 g (10 %; Fig. 11)
     selfgravity  no external gravity, inter-particle gravity, density swept to 1e14 kg/m^3
                  (Fig. 12; needs fix gravity/tree)
@@ -58,6 +60,8 @@ CASE_B = (0.9, 0.9, 0.9, 0.9)
 # 1050 -> 3250, 2100 -> 6500
 NCYCLES = [40, 210, 420, 1050, 2100]
 GRAVITIES = [0.01, 0.1, 0.5, 1.0, 2.0, 5.0, 10.0]  # in units of 9.8 m/s^2
+# the TC model's time (s): collisions of a sphere closer than this to its previous one are elastic
+TCS = [3e-6, 1e-6, 3e-7]
 DENSITIES = [7e3, 1e6, 1e8, 1e10, 1e12, 1e13, 1e14]
 
 
@@ -94,7 +98,7 @@ class Runner:
         self.rows = []
         self.t0 = time.time()
 
-    def lammps(self, deck, rundir, variables, log):
+    def lammps(self, deck, rundir, variables, log, fatal=True):
         cmd = []
         if self.args.np > 1:
             cmd = ["mpirun", "-np", str(self.args.np), "--oversubscribe"]
@@ -107,24 +111,37 @@ class Runner:
         t = time.time()
         r = subprocess.run(cmd, cwd=rundir, capture_output=True, text=True)
         if r.returncode != 0:
-            tail = open(os.path.join(rundir, log)).read().splitlines()[-5:] if os.path.exists(
-                os.path.join(rundir, log)) else []
-            sys.exit(f"LAMMPS failed in {rundir} ({deck}):\n" + "\n".join(tail) + r.stderr)
+            path = os.path.join(rundir, log)
+            tail = open(path).read().splitlines()[-3:] if os.path.exists(path) else []
+            msg = f"LAMMPS failed in {rundir} ({deck}):\n" + "\n".join(tail) + r.stderr
+            if fatal:
+                sys.exit(msg)
+            print(msg, flush=True)
+            return None
         return time.time() - t
 
     def prepare(self, conc, seed):
-        """The prepared monolayer of one concentration (reused by every run that needs it)."""
+        """The prepared monolayer of one concentration (reused by every run that needs it). A
+        random monolayer can jam before the side walls reach the final box (the collision rate
+        then diverges and LAMMPS stops with an error): the preparation is then repeated from
+        another random start, at most three times, and the seed used is reported."""
         d = os.path.join(self.out, "prepare", f"c{conc:02d}_s{seed}")
         os.makedirs(d, exist_ok=True)
         restart = os.path.join(d, "prepared.restart")
         if not os.path.exists(restart):
             nl, ns = counts(conc)
-            print(f"[{self.clock()}] preparing {conc} %: {nl} large + {ns} small spheres",
-                  flush=True)
-            self.lammps("in.prepare", d, {"nlarge": nl, "nsmall": ns, "seed": seed,
-                                          "coeffs": os.path.join(ROOT, "potentials",
-                                                                 "murdoch2012.hardsphere"),
-                                          "out": restart}, "log.prepare")
+            for attempt in range(3):
+                s = seed + 1000 * attempt
+                print(f"[{self.clock()}] preparing {conc} %: {nl} large + {ns} small spheres "
+                      f"(seed {s})", flush=True)
+                ok = self.lammps("in.prepare", d, {"nlarge": nl, "nsmall": ns, "seed": s,
+                                                   "coeffs": os.path.join(
+                                                       ROOT, "potentials", "murdoch2012.hardsphere"),
+                                                   "out": restart},
+                                 f"log.prepare.{s}", fatal=attempt == 2)
+                if ok is not None:
+                    open(os.path.join(d, "seed_used"), "w").write(f"{s}\n")
+                    break
         return restart
 
     def clock(self):
@@ -132,23 +149,29 @@ class Runner:
         return f"{s // 60:3d}:{s % 60:02d}"
 
     def shake(self, name, conc=10, seed=2012, coeffs=(0.5, 0.9, 0.9, 0.9), ncycle=40, fps=125,
-              gz=G0, rho=7000.0, selfgrav=0, T=None, study="baseline"):
+              gz=G0, rho=7000.0, selfgrav=0, tc=1e-5, T=None, study="baseline"):
         T = T if T is not None else self.args.T
         d = os.path.join(self.out, name)
         os.makedirs(d, exist_ok=True)
         restart = self.prepare(conc, seed)
+        prep_seed = int(open(os.path.join(os.path.dirname(restart), "seed_used")).read())
         cf = os.path.join(d, "coeffs.hardsphere")
         coeff_file(cf, *coeffs)
         print(f"[{self.clock()}] {name}: {T} s of shaking", flush=True)
         wall = self.lammps("in.shake", d, {"restart": restart, "coeffs": cf, "T": T,
                                            "ncycle": ncycle, "fps": fps, "gz": gz, "rho": rho,
-                                           "selfgrav": selfgrav, "tspeed": min(T, 5.0)},
+                                           "selfgrav": selfgrav, "tc": tc,
+                                           "tspeed": min(T, 5.0)},
                            "log.shake")
-        row = dict(run=name, study=study, conc=conc, c_small=TABLE2[conc][0], seed=seed,
+        row = dict(run=name, study=study, conc=conc, c_small=TABLE2[conc][0], seed=prep_seed,
                    en=coeffs[0], et=coeffs[1], wall_en=coeffs[2], wall_et=coeffs[3],
                    ncycle=ncycle, steps_per_fall=round(math.sqrt(2 * 0.003 / G0) * 125 * ncycle),
-                   fps=fps, g=gz / G0, rho=rho, T=T, wall_s=round(wall, 1), ranks=self.args.np)
+                   fps=fps, g=gz / G0, rho=rho, tc=tc, T=T, wall_s=round(wall, 1), ranks=self.args.np)
         row.update(self.analyse(d, fps))
+        run_maps(d, row)
+        if not self.args.keep_traj:
+            for f in ("traj.dump", "tracer.dump"):
+                os.remove(os.path.join(d, f))
         return row
 
     def hs(self, d, outname, *args):
@@ -226,7 +249,8 @@ class Runner:
             if line.startswith("SHAKE:"):
                 f = [int(float(p.split()[0])) for p in line.split(",")[1:6]]
                 res.update(collisions=f[0], plate_contacts=f[1], elastic_tc=f[2],
-                           elastic_vmin=f[3], elastic_maxevents=f[4])
+                           elastic_vmin=f[3], elastic_maxevents=f[4],
+                           elastic_tc_share=f[2] / max(1, f[0]))
         return res
 
     def speeds(self, d):
@@ -283,6 +307,32 @@ class Runner:
             w.writeheader()
             for r in self.rows:
                 w.writerow(r)
+
+
+def first_last_frames(path):
+    """The first and the last frame of a LAMMPS text dump, as read_dump gives them, without
+    parsing the frames between."""
+    first, last = [], []
+    with open(path) as f:
+        cur = None
+        for line in f:
+            if line.startswith("ITEM: TIMESTEP"):
+                if cur is not None and not first:
+                    first = cur
+                cur = [line]
+            else:
+                cur.append(line)
+        last = cur
+    if not first:
+        first = last
+
+    def parse(lines):
+        n = int(lines[3])
+        cols = lines[8].split()[2:]
+        rows = np.array([l.split() for l in lines[9:9 + n]], dtype=float)
+        return int(lines[1]), rows[np.argsort(rows[:, 0])], cols
+
+    return [parse(first), parse(last)]
 
 
 def read_dump(path):
@@ -350,7 +400,7 @@ def claims(rows):
 
 def write_markdown(out, rows):
     keys = ["run", "conc", "T", "en", "et", "wall_en", "wall_et", "steps_per_fall", "g", "rho",
-            "gb_coverage_mean", "gb_coverage_std", "tstar_s", "rstar_mm",
+            "tc", "elastic_tc_share", "gb_coverage_mean", "gb_coverage_std", "tstar_s", "rstar_mm",
             "strings_ge2_per_frame", "string_len_ge2", "string_len_number", "msd_1s_mm2",
             "collisions", "wall_s"]
     lines = ["# Shaken bidisperse monolayer (Murdoch et al. 2012): summary", "",
@@ -359,7 +409,8 @@ def write_markdown(out, rows):
              "last crossing of the van Hove function with its Gaussian; strings of 2 or more "
              "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
              "covered area), shaking time (s), restitution, steps to fall one diameter, "
-             "gravity (g), density (kg/m^3), grain-boundary coverage (mean, std over time), t* "
+             "gravity (g), density (kg/m^3), TC time (s) and share of the collisions it made elastic, "
+             "grain-boundary coverage (mean, std over time), t* "
              "(s), r* (mm), strings per frame, mean string length, MSD at 1 s (mm^2), "
              "collisions, wall-clock time (s).", "",
              "| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
@@ -394,34 +445,40 @@ def write_markdown(out, rows):
             w.writerow([what, "" if ok is None else int(ok), vals])
 
 
+def run_maps(d, r):
+    """|psi6| maps of the first and the last frame of one run (Figs. 3 to 5)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fr = first_last_frames(os.path.join(d, "traj.dump"))
+    fig, ax = plt.subplots(1, 2, figsize=(12, 5.6))
+    for a, (k, title, fname) in zip(ax, ((0, "initial positions (Fig. 4)", "psi6_first.txt"),
+                                        (-1, "end of the run (Figs. 3, 5)", "psi6_last.txt"))):
+        step, rows_, cols = fr[k]
+        psi = np.loadtxt(os.path.join(d, fname), ndmin=2)
+        p = dict(zip(psi[:, 0].astype(int), psi[:, 1]))
+        x, y = rows_[:, cols.index("x")] * 1e3, rows_[:, cols.index("y")] * 1e3
+        typ = rows_[:, cols.index("type")]
+        c = [p[int(i)] for i in rows_[:, 0]]
+        sc = a.scatter(x, y, c=c, s=np.where(typ == 1, 9, 4), cmap="gray_r", vmin=0, vmax=1)
+        sm = typ == 2
+        a.scatter(x[sm], y[sm], marker="x", c="red", s=10, lw=0.7, label="small (2 mm)")
+        a.set_aspect("equal")
+        a.set_xlabel("x (mm)")
+        a.set_ylabel("y (mm)")
+        a.set_title(f"{r['run']}: |psi6|, {title}")
+        a.legend(loc="upper right", fontsize=7)
+    fig.colorbar(sc, ax=ax, shrink=0.8, label="|psi6| (grain boundary < 0.7)")
+    fig.savefig(os.path.join(d, "psi6_maps.png"), dpi=110)
+    plt.close(fig)
+
+
 def plots(out, rows):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    for r in rows:
-        d = os.path.join(out, r["run"])
-        fr = read_dump(os.path.join(d, "traj.dump"))
-        fig, ax = plt.subplots(1, 2, figsize=(12, 5.6))
-        for a, (k, title, fname) in zip(ax, ((0, "initial positions (Fig. 4)", "psi6_first.txt"),
-                                            (-1, "end of the run (Figs. 3, 5)", "psi6_last.txt"))):
-            step, rows_, cols = fr[k]
-            psi = np.loadtxt(os.path.join(d, fname), ndmin=2)
-            p = dict(zip(psi[:, 0].astype(int), psi[:, 1]))
-            x, y = rows_[:, cols.index("x")] * 1e3, rows_[:, cols.index("y")] * 1e3
-            typ = rows_[:, cols.index("type")]
-            c = [p[int(i)] for i in rows_[:, 0]]
-            sc = a.scatter(x, y, c=c, s=np.where(typ == 1, 9, 4), cmap="gray_r", vmin=0, vmax=1)
-            sm = typ == 2
-            a.scatter(x[sm], y[sm], marker="x", c="red", s=10, lw=0.7, label="small (2 mm)")
-            a.set_aspect("equal")
-            a.set_xlabel("x (mm)")
-            a.set_ylabel("y (mm)")
-            a.set_title(f"{r['run']}: |psi6|, {title}")
-            a.legend(loc="upper right", fontsize=7)
-        fig.colorbar(sc, ax=ax, shrink=0.8, label="|psi6| (grain boundary < 0.7)")
-        fig.savefig(os.path.join(d, "psi6_maps.png"), dpi=110)
-        plt.close(fig)
 
     base = sorted([r for r in rows if r["study"] == "baseline"], key=lambda r: r["conc"])
     if base:
@@ -448,26 +505,38 @@ def plots(out, rows):
         fig.savefig(os.path.join(out, "concentration.png"), dpi=110)
         plt.close(fig)
 
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
-    for r in rows:
-        if r["study"] not in ("baseline", "restitution"):
+    def is_case(r, case):
+        return r["study"] == "restitution" and (r["en"], r["et"], r["wall_en"], r["wall_et"]) \
+            == case
+
+    for fname, pick, title in (
+            ("msd.png", lambda r: r["study"] == "baseline" or is_case(r, CASE_A) or
+             is_case(r, CASE_B), "baseline and the extreme cases A and B (Fig. 8)"),
+            ("msd_restitution.png", lambda r: r["study"] == "restitution",
+             "the restitution sets of Table 5")):
+        sel = [r for r in rows if pick(r)]
+        if not sel:
             continue
-        m = np.loadtxt(os.path.join(out, r["run"], "msd.txt"), ndmin=2)
-        m = m[m[:, 0] > 0]
-        t = m[:, 0] / r["fps"]
-        label = f"{r['run']} (e_n {r['en']}, e_t {r['et']}, walls {r['wall_en']}, {r['wall_et']})"
-        ax[0].loglog(t, m[:, 2] * 1e6, label=label)
-        ax[1].semilogx(t, m[:, 4], label=r["run"])
-    ax[0].set_xlabel("lag (s)")
-    ax[0].set_ylabel("MSD (mm^2)")
-    ax[0].set_title("MSD over all time origins (Fig. 8)")
-    ax[0].legend(fontsize=6)
-    ax[1].set_xlabel("lag (s)")
-    ax[1].set_ylabel("alpha2 (2d)")
-    ax[1].set_title("non-Gaussian parameter: its peak is t*")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "msd.png"), dpi=110)
-    plt.close(fig)
+        fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+        for r in sel:
+            m = np.loadtxt(os.path.join(out, r["run"], "msd.txt"), ndmin=2)
+            m = m[(m[:, 0] > 0) & (m[:, 0] <= len(m) / 3)]  # longer lags have few origins
+            t = m[:, 0] / r["fps"]
+            tag = " (case A)" if is_case(r, CASE_A) else " (case B)" if is_case(r, CASE_B) else ""
+            label = (f"{r['run']}{tag}: e_n {r['en']}, e_t {r['et']}, walls {r['wall_en']}, "
+                     f"{r['wall_et']}")
+            ax[0].loglog(t, m[:, 2] * 1e6, label=label)
+            ax[1].semilogx(t, m[:, 4], label=r["run"])
+        ax[0].set_xlabel("lag (s)")
+        ax[0].set_ylabel("MSD (mm^2)")
+        ax[0].set_title("MSD over all time origins: " + title, fontsize=9)
+        ax[0].legend(fontsize=6)
+        ax[1].set_xlabel("lag (s)")
+        ax[1].set_ylabel("alpha2 (2d)")
+        ax[1].set_title("non-Gaussian parameter: its peak is t*")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, fname), dpi=110)
+        plt.close(fig)
 
     for study, key, label, fname in (("gravity", "g", "external gravity (g)", "gravity.png"),
                                      ("selfgravity", "rho", "particle density (kg/m^3)",
@@ -497,13 +566,17 @@ def main():
     ap.add_argument("--full", action="store_true", help="the paper's study: 40 s per run, "
                     "every concentration and sweep")
     ap.add_argument("--study", nargs="*", default=None,
-                    choices=["baseline", "restitution", "timestep", "gravity", "selfgravity"])
+                    choices=["baseline", "restitution", "timestep", "tc", "gravity",
+                             "selfgravity"])
     ap.add_argument("--conc", nargs="*", type=int, default=None, choices=sorted(TABLE2))
     ap.add_argument("--T", type=float, default=None, help="seconds of shaking per run")
     ap.add_argument("--np", type=int, default=1, help="MPI ranks per LAMMPS run")
     ap.add_argument("--jobs", type=int, default=None,
                     help="runs at the same time (default: cores / ranks per run)")
     ap.add_argument("--seed", type=int, default=2012)
+    ap.add_argument("--keep-traj", type=int, default=None,
+                    help="1: keep each run's trajectories (about 10 MB per second of shaking); "
+                    "default 1 for the short default run, 0 with --full")
     ap.add_argument("--tmin-star", type=float, default=0.25,
                     help="shortest lag (s) searched for the alpha2 peak t*")
     ap.add_argument("--out", default=os.path.join(HERE, "out"))
@@ -512,8 +585,10 @@ def main():
         args.jobs = max(1, (os.cpu_count() or 1) // args.np)
     if args.T is None:
         args.T = 40.0 if args.full else 4.0
+    if args.keep_traj is None:
+        args.keep_traj = 0 if args.full else 1
     studies = args.study if args.study is not None else (
-        ["baseline", "restitution", "timestep", "gravity"] if args.full else ["baseline"])
+        ["baseline", "restitution", "timestep", "tc", "gravity"] if args.full else ["baseline"])
     concs = args.conc or ([3, 5, 7, 10] if args.full else [3, 10])
     R = Runner(args)
     specs = []
@@ -525,6 +600,8 @@ def main():
                       for k, (_, en, et, wen, wet) in enumerate(TABLE5[1:], start=1)]
         elif study == "timestep":
             specs += [dict(name=f"timestep_{n}", ncycle=n, study=study) for n in NCYCLES[1:]]
+        elif study == "tc":
+            specs += [dict(name=f"tc_{tc:g}", tc=tc, study=study) for tc in TCS]
         elif study == "gravity":
             specs += [dict(name=f"gravity_{g:g}g", gz=g * G0, study=study) for g in GRAVITIES]
         elif study == "selfgravity":

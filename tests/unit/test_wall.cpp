@@ -285,6 +285,40 @@ TEST(WallBounce, RoughMovingFloorClosedForm)
   EXPECT_NEAR(wall.impulse_total[2], (1.0 + en) * vz, 1e-14);
 }
 
+// A translation that stops within a step, at an absolute time where converting between the
+// motion's clock (time since the wall's origin) and the step's loses the last bit: the search
+// must still advance past the stop (it used to loop forever there, hanging the seed study's
+// compression when the side walls stopped).
+TEST(WallMotion, StopAtRoundOffEdgeOfTheStep)
+{
+  const double origin = 4.7991443953692876, U = 0.002, T = 2e-4;
+  int checked = 0;
+  for (int k = 0; k < 200; k++) {
+    const double tstop = 0.001 + k * 1.37e-5;
+    EventEngine eng;
+    one_ball(eng, 0.5 + U * tstop + 1e-7, 0.5);    // just above the plate where it stops
+    eng.v[2] = -1e-3;
+    Wall wall;
+    wall.surfaces = {plane(0.0, 1.0)};
+    wall.motion.kind = WallMotion::TRANSLATE;
+    wall.motion.vel[2] = U;
+    wall.motion.tstop = tstop;
+    wall.origin = origin;
+    wall.en = 0.9;
+    wall.et = 1.0;
+    eng.add_source(&wall);
+    const double t0 = origin + tstop;    // the stop at the start of the step, within round-off
+    if ((t0 - origin) < tstop) checked++;
+    eng.step(T, nullptr, t0);
+    eng.step(T, nullptr, t0 + T);
+    double d[3];
+    wall.displacement(t0 + 2 * T, d);
+    EXPECT_NEAR(d[2], U * tstop, 1e-15);
+    EXPECT_GE(eng.x[2] - 0.5 - d[2], -1e-12);
+  }
+  EXPECT_GT(checked, 50);    // the round-off edge was hit
+}
+
 // A ball on a sinusoidally vibrated plate against the bouncing-ball map computed here with its
 // own root finding (scan and bisection on the exact gap).
 TEST(WallVibrated, BouncingBallMap)
