@@ -41,6 +41,7 @@ add_library(hskernels STATIC
   src/hs_psi6.cpp
   src/hs_root.cpp
   src/hs_strings.cpp
+  src/hs_gravity.cpp
   src/hs_trajectory.cpp
   src/hs_wall.cpp
   src/hs_wall_motion.cpp)

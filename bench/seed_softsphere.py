@@ -92,7 +92,7 @@ def main():
     shaken = os.path.join(OUT, "shaken.restart")
     if not os.path.exists(shaken):
         lmp(os.path.join(EX, "in.shake"), "warmup", restart=prep, coeffs=coeffs, T=1.0, tspeed=0.01,
-            final=shaken)
+            final=shaken, writefinal=1)
     res = {}
     for np in (1, 2):
         wall, _ = lmp(os.path.join(EX, "in.shake"), f"hs_full_np{np}", np=np, restart=shaken,

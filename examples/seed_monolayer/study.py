@@ -10,6 +10,8 @@ Studies (Table 5 and sections 5-6 of the paper):
     baseline     small-particle concentrations 3, 5, 7, 10 % (default run: 3 and 10 %)
     restitution  the restitution sets of Table 5 (10 %), MSD regimes (Fig. 8)
     timestep     130 to 6500 steps to fall one diameter (10 %)
+    sampling     output rate 250 to 1250 frames per second (10 %): the analyses against the
+                 camera's 125
     tc           the TC-model time 1e-5 (default) down to 3e-7 s (10 %): how much the
                  collisions made elastic in dense clusters matter
     gravity      external gravity 0.01 to 10 g (10 %; Fig. 11)
@@ -60,6 +62,8 @@ CASE_B = (0.9, 0.9, 0.9, 0.9)
 # 1050 -> 3250, 2100 -> 6500
 NCYCLES = [40, 210, 420, 1050, 2100]
 GRAVITIES = [0.01, 0.1, 0.5, 1.0, 2.0, 5.0, 10.0]  # in units of 9.8 m/s^2
+# output rates (frames per second; 40 steps per cycle make each an integer number of steps)
+FPS = [125, 250, 625, 1250]
 # the TC model's time (s): collisions of a sphere closer than this to its previous one are elastic
 TCS = [3e-6, 1e-6, 3e-7]
 DENSITIES = [7e3, 1e6, 1e8, 1e10, 1e12, 1e13, 1e14]
@@ -566,8 +570,8 @@ def main():
     ap.add_argument("--full", action="store_true", help="the paper's study: 40 s per run, "
                     "every concentration and sweep")
     ap.add_argument("--study", nargs="*", default=None,
-                    choices=["baseline", "restitution", "timestep", "tc", "gravity",
-                             "selfgravity"])
+                    choices=["baseline", "restitution", "timestep", "sampling", "tc",
+                             "gravity", "selfgravity"])
     ap.add_argument("--conc", nargs="*", type=int, default=None, choices=sorted(TABLE2))
     ap.add_argument("--T", type=float, default=None, help="seconds of shaking per run")
     ap.add_argument("--np", type=int, default=1, help="MPI ranks per LAMMPS run")
@@ -588,7 +592,8 @@ def main():
     if args.keep_traj is None:
         args.keep_traj = 0 if args.full else 1
     studies = args.study if args.study is not None else (
-        ["baseline", "restitution", "timestep", "tc", "gravity"] if args.full else ["baseline"])
+        ["baseline", "restitution", "timestep", "sampling", "tc", "gravity"] if args.full
+        else ["baseline"])
     concs = args.conc or ([3, 5, 7, 10] if args.full else [3, 10])
     R = Runner(args)
     specs = []
@@ -600,6 +605,8 @@ def main():
                       for k, (_, en, et, wen, wet) in enumerate(TABLE5[1:], start=1)]
         elif study == "timestep":
             specs += [dict(name=f"timestep_{n}", ncycle=n, study=study) for n in NCYCLES[1:]]
+        elif study == "sampling":
+            specs += [dict(name=f"sampling_{f}fps", fps=f, study=study) for f in FPS[1:]]
         elif study == "tc":
             specs += [dict(name=f"tc_{tc:g}", tc=tc, study=study) for tc in TCS]
         elif study == "gravity":

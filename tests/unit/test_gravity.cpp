@@ -1,0 +1,230 @@
+// Self-gravity kernels: the spline kernel against its own definition (continuity, force =
+// -d phi / dr, Newtonian from contact outward), direct summation against an independent sum
+// written here, the tree against direct summation (accuracy targets of the self-gravity issue),
+// and a two-body circular orbit integrated with the direct sum.
+
+#include "hs_gravity.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace HardSphere;
+
+namespace {
+
+double field_r(double r, double h, double &phi)
+{
+  double a[3] = {0.0, 0.0, 0.0};
+  const double d[3] = {r, 0.0, 0.0};
+  phi = 0.0;
+  gravity_pair(d, 1.0, h, a, phi);
+  return a[0];
+}
+
+struct Cloud {
+  std::vector<double> x, m, r;
+  std::vector<long> id;
+  int n() const { return static_cast<int>(m.size()); }
+  void add(double px, double py, double pz, double mass, double radius)
+  {
+    x.insert(x.end(), {px, py, pz});
+    m.push_back(mass);
+    r.push_back(radius);
+    id.push_back(static_cast<long>(m.size()));
+  }
+};
+
+Cloud uniform_sphere(int n, unsigned seed)
+{
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Cloud c;
+  while (c.n() < n) {
+    const double p[3] = {u(g), u(g), u(g)};
+    if (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] <= 1.0) c.add(p[0], p[1], p[2], 1.0 / n, 1e-6);
+  }
+  return c;
+}
+
+Cloud thin_disk(int n, unsigned seed)
+{
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Cloud c;
+  while (c.n() < n) {
+    const double p[3] = {u(g), u(g), 0.01 * u(g)};
+    if (p[0] * p[0] + p[1] * p[1] <= 1.0) c.add(p[0], p[1], p[2], 1.0 / n, 1e-6);
+  }
+  return c;
+}
+
+Cloud lattice(int side)
+{
+  Cloud c;
+  const int n = side * side * side;
+  for (int i = 0; i < side; i++)
+    for (int j = 0; j < side; j++)
+      for (int k = 0; k < side; k++) c.add(i, j, k, 1.0 / n, 0.5);    // touching spheres
+  return c;
+}
+
+// relative errors of the tree against direct summation; returns median and 99th percentile
+void tree_errors(const Cloud &c, int order, double theta, double &median, double &p99,
+                 double &momentum)
+{
+  const int n = c.n();
+  std::vector<double> ad(3 * n), pd(n), at(3 * n), pt(n);
+  gravity_direct(n, c.x.data(), c.r.data(), c.id.data(), n, c.x.data(), c.m.data(), c.r.data(),
+                 c.id.data(), ad.data(), pd.data());
+  GravityTree tree(order);
+  tree.build(n, c.x.data(), c.m.data(), c.r.data(), c.id.data());
+  tree.field(n, c.x.data(), c.r.data(), c.id.data(), theta, at.data(), pt.data());
+  std::vector<double> err(n);
+  double p[3] = {0.0, 0.0, 0.0}, scale = 0.0;
+  for (int i = 0; i < n; i++) {
+    double e2 = 0.0, a2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+      e2 += (at[3 * i + k] - ad[3 * i + k]) * (at[3 * i + k] - ad[3 * i + k]);
+      a2 += ad[3 * i + k] * ad[3 * i + k];
+      p[k] += c.m[i] * at[3 * i + k];
+    }
+    err[i] = std::sqrt(e2 / a2);
+    scale += c.m[i] * std::sqrt(a2);
+  }
+  std::sort(err.begin(), err.end());
+  median = err[n / 2];
+  p99 = err[static_cast<int>(0.99 * n)];
+  momentum = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) / scale;
+}
+
+}    // namespace
+
+TEST(GravityKernel, SplineIsSmoothAndNewtonianFromContact)
+{
+  const double h = 0.7;
+  double phi, phi2;
+  // Newtonian at and beyond the support
+  for (double r : {0.7, 0.9, 3.0}) {
+    const double a = field_r(r, h, phi);
+    EXPECT_NEAR(a, -1.0 / (r * r), 1e-14 / (r * r));
+    EXPECT_NEAR(phi, -1.0 / r, 1e-14 / r);
+  }
+  // continuous at u = 0.5 and u = 1
+  for (double u : {0.5, 1.0}) {
+    const double a1 = field_r(u * h * (1 - 1e-12), h, phi), a2 = field_r(u * h * (1 + 1e-12), h, phi2);
+    EXPECT_NEAR(a1, a2, 1e-9 * std::fabs(a1));
+    EXPECT_NEAR(phi, phi2, 1e-9 * std::fabs(phi));
+  }
+  // the force is minus the derivative of the potential, everywhere inside
+  for (double u = 0.05; u < 1.0; u += 0.0731) {
+    const double r = u * h, dr = 1e-6 * h;
+    double pp, pm;
+    field_r(r + dr, h, pp);
+    field_r(r - dr, h, pm);
+    const double a = field_r(r, h, phi);
+    EXPECT_NEAR(a, -(pp - pm) / (2 * dr), 1e-7 * std::fabs(a)) << "u = " << u;
+  }
+  // finite at the centre: phi(0) = -2.8 m / h, no force
+  EXPECT_NEAR(field_r(0.0, h, phi), 0.0, 0.0);
+  EXPECT_NEAR(phi, -2.8 / h, 1e-14);
+}
+
+TEST(GravityDirect, MatchesAnIndependentSum)
+{
+  Cloud c = uniform_sphere(300, 7);
+  const int n = c.n();
+  std::vector<double> a(3 * n), phi(n);
+  gravity_direct(n, c.x.data(), c.r.data(), c.id.data(), n, c.x.data(), c.m.data(), c.r.data(),
+                 c.id.data(), a.data(), phi.data());
+  double worst = 0.0;
+  for (int i = 0; i < n; i++) {
+    long double s[3] = {0, 0, 0}, p = 0;
+    for (int j = 0; j < n; j++) {
+      if (j == i) continue;
+      long double d[3];
+      for (int k = 0; k < 3; k++) d[k] = (long double) c.x[3 * i + k] - c.x[3 * j + k];
+      const long double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (int k = 0; k < 3; k++) s[k] -= c.m[j] * d[k] / (r * r * r);
+      p -= c.m[j] / r;
+    }
+    const double norm = std::sqrt((double) (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]));
+    for (int k = 0; k < 3; k++) worst = std::max(worst, std::fabs(a[3 * i + k] - (double) s[k]) / norm);
+    worst = std::max(worst, std::fabs(phi[i] - (double) p) / std::fabs((double) p));
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(GravityTree, AccuracyOnSphereDiskAndLattice)
+{
+  struct Case {
+    const char *name;
+    Cloud c;
+  };
+  std::vector<Case> cases = {{"uniform sphere", uniform_sphere(10000, 1)},
+                             {"thin disk", thin_disk(10000, 2)},
+                             {"touching lattice", lattice(22)}};
+  for (auto &cs : cases) {
+    double med, p99, mom, med_mono, p99_mono, mom_mono, med_lo, p99_lo, mom_lo;
+    tree_errors(cs.c, 2, 0.5, med, p99, mom);
+    tree_errors(cs.c, 0, 0.5, med_mono, p99_mono, mom_mono);
+    tree_errors(cs.c, 2, 0.3, med_lo, p99_lo, mom_lo);
+    SCOPED_TRACE(cs.name);
+    // the self-gravity issue's target at theta = 0.5 with quadrupoles
+    EXPECT_LE(med, 1e-3);
+    EXPECT_LE(p99, 5e-3);
+    // quadrupoles help; the error falls with theta
+    EXPECT_LT(med, med_mono);
+    EXPECT_LT(med_lo, 0.5 * med);
+    EXPECT_LT(p99_lo, p99);
+    // the forces nearly cancel in sum (a tree does not conserve momentum exactly)
+    EXPECT_LT(mom, 1e-3);
+    std::printf("%s: theta 0.5 quadrupole median %.2e p99 %.2e; monopole %.2e %.2e; theta 0.3 "
+                "%.2e %.2e; |sum m a| / sum m |a| %.1e\n",
+                cs.name, med, p99, med_mono, p99_mono, med_lo, p99_lo, mom);
+  }
+}
+
+TEST(GravityDirect, TwoBodyCircularOrbit)
+{
+  // equal masses m on a circle of radius a about their centre: separation 2a, angular speed
+  // w^2 = G m / (4 a^3) (G = 1 here), period 2 pi / w; leapfrog with 2000 steps per orbit
+  const double m = 1.0, a = 1.0, w = std::sqrt(m / (4 * a * a * a)), P = 2 * M_PI / w;
+  double x[6] = {a, 0, 0, -a, 0, 0}, v[6] = {0, a * w, 0, 0, -a * w, 0};
+  const double ms[2] = {m, m}, rs[2] = {0.01, 0.01};
+  const long id[2] = {1, 2};
+  double acc[6], phi[2];
+  auto energy = [&]() {
+    gravity_direct(2, x, rs, id, 2, x, ms, rs, id, acc, phi);
+    double e = 0.5 * (phi[0] * m + phi[1] * m);
+    for (int k = 0; k < 6; k++) e += 0.5 * m * v[k] * v[k];
+    return e;
+  };
+  const double e0 = energy();
+  const int per = 2000, orbits = 20;
+  const double dt = P / per;
+  gravity_direct(2, x, rs, id, 2, x, ms, rs, id, acc, phi);
+  double worst_de = 0.0, y_prev = x[1];
+  int crossings = 0;
+  double last_cross = 0.0;
+  for (int s = 1; s <= per * orbits; s++) {
+    for (int k = 0; k < 6; k++) v[k] += 0.5 * dt * acc[k];
+    for (int k = 0; k < 6; k++) x[k] += dt * v[k];
+    gravity_direct(2, x, rs, id, 2, x, ms, rs, id, acc, phi);
+    for (int k = 0; k < 6; k++) v[k] += 0.5 * dt * acc[k];
+    if (s % 100 == 0) worst_de = std::max(worst_de, std::fabs(energy() / e0 - 1.0));
+    if (y_prev < 0.0 && x[1] >= 0.0) {
+      // body 1 crosses the +x axis upward: interpolate the time
+      last_cross = (s - 1 + (-y_prev) / (x[1] - y_prev)) * dt;
+      crossings++;
+    }
+    y_prev = x[1];
+  }
+  EXPECT_EQ(crossings, orbits - 1);
+  EXPECT_NEAR(last_cross / (orbits - 1), P, 1e-5 * P);
+  EXPECT_LT(worst_de, 1e-5);
+  EXPECT_NEAR(std::hypot(x[0] - x[3], x[1] - x[4]), 2 * a, 1e-4);
+}
