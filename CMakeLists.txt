@@ -60,6 +60,7 @@ add_library(hardsphereplugin MODULE
   src/fix_nve_hardsphere.cpp
   src/fix_wall_hardsphere.cpp
   src/compute_psi6_atom.cpp
+  src/fix_gravity_tree.cpp
   src/fix_msd_origins.cpp
   src/fix_strings.cpp
   src/gather_group.cpp)

@@ -9,6 +9,7 @@
 #include "version.h"
 
 #include "compute_psi6_atom.h"
+#include "fix_gravity_tree.h"
 #include "fix_msd_origins.h"
 #include "fix_nve_hardsphere.h"
 #include "fix_strings.h"
@@ -56,6 +57,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
        (lammpsplugin_factory2 *) &creator<FixMSDOrigins, Fix>},
       {"fix", "strings", "Donati strings of mobile particles over a lag (HARDSPHERE)",
        (lammpsplugin_factory2 *) &creator<FixStrings, Fix>},
+      {"fix", "gravity/tree",
+       "self-gravity between particles: direct sum or Barnes-Hut octree (HARDSPHERE)",
+       (lammpsplugin_factory2 *) &creator<FixGravityTree, Fix>},
       {"compute", "psi6/atom", "bond-orientational order psi6 and grain boundaries (HARDSPHERE)",
        (lammpsplugin_factory2 *) &creator<ComputePsi6Atom, Compute>},
   };

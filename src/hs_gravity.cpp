@@ -101,17 +101,13 @@ int GravityTree::build_node(int first, int count, const double *lo, double side,
     std::fill(nd.child, nd.child + 8, -1);
     nd.leaf = count <= leaf_size_ || depth >= 48;
     finish_node(nd);
-    // bmax: the farthest corner of the cell from the centre of mass
-    double b2 = 0.0;
-    for (int c = 0; c < 8; c++) {
-      double s = 0.0;
-      for (int k = 0; k < 3; k++) {
-        const double corner = lo[k] + ((c >> k) & 1 ? side : 0.0);
-        s += (corner - nd.com[k]) * (corner - nd.com[k]);
-      }
-      b2 = std::max(b2, s);
+    nd.side = side;
+    double s2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+      const double c = lo[k] + 0.5 * side - nd.com[k];
+      s2 += c * c;
     }
-    nd.bmax = std::sqrt(b2);
+    nd.delta = std::sqrt(s2);
   }
   if (nodes_[index].leaf) return index;
   // counting sort of the sources into octants
@@ -187,7 +183,7 @@ void GravityTree::field(int nt, const double *xt, const double *rt, const long *
       stack.pop_back();
       const double d[3] = {x[0] - nd.com[0], x[1] - nd.com[1], x[2] - nd.com[2]};
       const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      const double reach = nd.bmax / theta + nd.rmax + rt[i];
+      const double reach = nd.side / theta + nd.delta + nd.rmax + rt[i];
       if (r2 > reach * reach) {
         // the whole cell: monopole (and quadrupole)
         const double r = std::sqrt(r2), rinv = 1.0 / r, r3inv = rinv * rinv * rinv;

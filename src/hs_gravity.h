@@ -37,7 +37,8 @@ class GravityTree {
     double com[3];           // centre of mass
     double mass;
     double quad[6];          // traceless quadrupole about com: xx yy zz xy xz yz
-    double bmax;             // largest distance from com to a point of the cell
+    double side;             // edge of the (cubic) cell
+    double delta;            // distance from com to the cell's geometric centre
     double rmax;             // largest source radius in the cell (softening reach)
     int first, count;        // sources order[first .. first + count)
     int child[8];            // -1: none
@@ -49,9 +50,11 @@ class GravityTree {
 
   void build(int ns, const double *xs, const double *ms, const double *rs, const long *ids);
   // The field at the targets (as gravity_direct). theta: opening angle, 0 < theta < 1; a
-  // cell is used whole when its distance to the target exceeds bmax / theta + rmax + r_target
-  // (the bmax rule of Salmon and Warren 1994 opens cells whose mass sits near the target;
-  // the radii keep overlapping pairs exact).
+  // cell is used whole when the distance from its centre of mass to the target exceeds
+  // side / theta + delta + rmax + r_target: the geometric criterion with the safety term of
+  // Barnes (1994) (delta, the offset of the centre of mass from the cell centre, opens cells
+  // whose mass sits near the target, where the plain criterion can give unbounded errors), and
+  // the radii, which keep overlapping pairs exact.
   void field(int nt, const double *xt, const double *rt, const long *idt, double theta, double *a,
              double *phi, long *interactions = nullptr) const;
 

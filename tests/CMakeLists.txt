@@ -11,7 +11,8 @@ gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 # Style tests: a LAMMPS instance through the C++ API, the built plugin loaded with "plugin load"
 add_executable(test_styles lammps/main.cpp lammps/test_pair_hardsphere.cpp
   lammps/test_fix_nve_hardsphere.cpp lammps/test_fix_wall_hardsphere.cpp
-  lammps/test_compute_psi6_atom.cpp lammps/test_fix_msd_origins.cpp lammps/test_fix_strings.cpp)
+  lammps/test_compute_psi6_atom.cpp lammps/test_fix_msd_origins.cpp lammps/test_fix_strings.cpp
+  lammps/test_fix_gravity_tree.cpp)
 target_include_directories(test_styles PRIVATE ${LAMMPS_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/lammps)
 target_compile_definitions(test_styles PRIVATE ${LAMMPS_DEFS} OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX
   HARDSPHERE_PLUGIN="$<TARGET_FILE:hardsphereplugin>"
@@ -42,6 +43,18 @@ add_test(NAME example_vibrated_ball
      /impacts in/ { n = \$2; per = \$5 }
      END { if (!found || (m - p) > 1e-4 || (p - m) > 1e-4 || n < per - 1 || n > per + 1) exit 1 }")
 set_tests_properties(example_vibrated_ball PROPERTIES LABELS examples TIMEOUT 300)
+
+# A self-gravitating cloud collapses into a rubble pile: a random packing, and the energy
+# (kinetic + rotational + potential + dissipated) kept to 1 %
+add_test(NAME example_rubble_pile
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR}/examples/rubble_pile in.rubble_pile
+    "/packing fraction/ { for (i = 1; i <= NF; i++) if (\$i == \"fraction\") phi = \$(i + 1) + 0 }
+     /spin period/ { for (i = 1; i <= NF; i++) if (\$i == \"period\") p = \$(i + 1) + 0;
+                     for (i = 1; i <= NF; i++) if (\$i == \"(initial\") p0 = \$(i + 1) + 0 }
+     /balance error/ { err = \$NF + 0 }
+     END { if (phi < 0.5 || phi > 0.7 || err > 0.01 || err < -0.01 || !(p < p0)) exit 1 }")
+set_tests_properties(example_rubble_pile PROPERTIES LABELS examples TIMEOUT 600)
 
 # The seed study's decks (examples/seed_monolayer) on a small bed, against reference averages
 # whose tolerances a change of the particles' e_n from 0.5 to 0.7 must break

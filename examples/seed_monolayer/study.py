@@ -16,7 +16,7 @@ Studies (Table 5 and sections 5-6 of the paper):
                  collisions made elastic in dense clusters matter
     gravity      external gravity 0.01 to 10 g (10 %; Fig. 11)
     selfgravity  no external gravity, inter-particle gravity, density swept to 1e14 kg/m^3
-                 (Fig. 12; needs fix gravity/tree)
+                 (Fig. 12; fix gravity/tree, direct sum)
 
 Independent runs go --jobs at a time (default: the cores divided by --np). Without --full the
 default is the baseline at 3 % and 10 % for 4 s of shaking (a few minutes on
@@ -158,7 +158,8 @@ class Runner:
         d = os.path.join(self.out, name)
         os.makedirs(d, exist_ok=True)
         restart = self.prepare(conc, seed)
-        prep_seed = int(open(os.path.join(os.path.dirname(restart), "seed_used")).read())
+        used = os.path.join(os.path.dirname(restart), "seed_used")
+        prep_seed = int(open(used).read()) if os.path.exists(used) else seed
         cf = os.path.join(d, "coeffs.hardsphere")
         coeff_file(cf, *coeffs)
         print(f"[{self.clock()}] {name}: {T} s of shaking", flush=True)
@@ -254,7 +255,7 @@ class Runner:
                 f = [int(float(p.split()[0])) for p in line.split(",")[1:6]]
                 res.update(collisions=f[0], plate_contacts=f[1], elastic_tc=f[2],
                            elastic_vmin=f[3], elastic_maxevents=f[4],
-                           elastic_tc_share=f[2] / max(1, f[0]))
+                           elastic_tc_share=f[2] / max(1, f[0] + f[1]))
         return res
 
     def speeds(self, d):
@@ -413,7 +414,7 @@ def write_markdown(out, rows):
              "last crossing of the van Hove function with its Gaussian; strings of 2 or more "
              "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
              "covered area), shaking time (s), restitution, steps to fall one diameter, "
-             "gravity (g), density (kg/m^3), TC time (s) and share of the collisions it made elastic, "
+             "gravity (g), density (kg/m^3), TC time (s) and share of the collisions and plate contacts it made elastic, "
              "grain-boundary coverage (mean, std over time), t* "
              "(s), r* (mm), strings per frame, mean string length, MSD at 1 s (mm^2), "
              "collisions, wall-clock time (s).", "",

@@ -1,0 +1,264 @@
+/* ----------------------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// fix gravity/tree: every rank gathers the group's positions, masses and radii, evaluates the
+// field at its own atoms (direct sum or its copy of the octree) and adds G m a to their forces.
+// The field is kept per atom (it migrates with the atoms), so that with "every k" the forces of
+// the steps between evaluations reuse it.
+
+#include "fix_gravity_tree.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "update.h"
+
+#include "hs_gravity.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), G(-1.0), method(AUTO), order(2), every(1), theta(0.5),
+    auto_threshold(3000), field(nullptr), energy(0.0), energy_all(0.0), used_tree(0),
+    interactions(0), have_field(false)
+{
+  if (!atom->rmass_flag && !atom->mass)
+    error->all(FLERR, "Fix gravity/tree needs per-atom or per-type masses");
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix gravity/tree " + key, error);
+    if (key == "G") {
+      G = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (G <= 0.0) error->all(FLERR, iarg + 1, "Fix gravity/tree G = {} must be > 0", G);
+    } else if (key == "method") {
+      const std::string m = arg[iarg + 1];
+      if (m == "direct")
+        method = DIRECT;
+      else if (m == "tree")
+        method = TREE;
+      else if (m == "auto")
+        method = AUTO;
+      else
+        error->all(FLERR, iarg + 1,
+                   "Fix gravity/tree method {} is unknown: use direct, tree or auto", m);
+    } else if (key == "theta") {
+      theta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (theta <= 0.0 || theta >= 1.0)
+        error->all(FLERR, iarg + 1, "Fix gravity/tree theta = {} must be in (0, 1)", theta);
+    } else if (key == "order") {
+      order = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (order != 0 && order != 2)
+        error->all(FLERR, iarg + 1,
+                   "Fix gravity/tree order = {} must be 0 (monopoles) or 2 (quadrupoles)", order);
+    } else if (key == "every") {
+      every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (every < 1) error->all(FLERR, iarg + 1, "Fix gravity/tree every = {} must be >= 1", every);
+    } else if (key == "auto") {
+      auto_threshold = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (auto_threshold < 0)
+        error->all(FLERR, iarg + 1, "Fix gravity/tree auto = {} must be >= 0", auto_threshold);
+    } else
+      error->all(FLERR, iarg, "Unknown fix gravity/tree keyword {}", key);
+    iarg += 2;
+  }
+  if (G < 0.0) {
+    if (strcmp(update->unit_style, "si") == 0)
+      G = 6.67430e-11;
+    else if (strcmp(update->unit_style, "cgs") == 0)
+      G = 6.67430e-8;
+    else
+      error->all(FLERR, "Fix gravity/tree needs the G keyword in units {} (defaults: si, cgs)",
+                 update->unit_style);
+  }
+  scalar_flag = 1;
+  global_freq = 1;
+  extscalar = 1;
+  vector_flag = 1;
+  size_vector = 3;
+  extvector = 0;
+  energy_global_flag = 1;
+  virial_global_flag = 1;
+  thermo_energy = 1;
+  thermo_virial = 1;
+  FixGravityTree::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  for (int i = 0; i < atom->nmax; i++)
+    for (int k = 0; k < 4; k++) field[i][k] = 0.0;
+}
+
+FixGravityTree::~FixGravityTree()
+{
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(field);
+}
+
+int FixGravityTree::setmask()
+{
+  return POST_FORCE;
+}
+
+void FixGravityTree::init()
+{
+  if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
+    error->all(FLERR, "Fix gravity/tree needs non-periodic boundaries (no Ewald sum of images)");
+}
+
+void FixGravityTree::setup(int vflag)
+{
+  have_field = false;
+  post_force(vflag);
+}
+
+void FixGravityTree::post_force(int vflag)
+{
+  v_init(vflag);
+  if (!have_field || update->ntimestep % every == 0) evaluate();
+  apply(vflag);
+}
+
+// the field at the local atoms of the group, from all atoms of the group
+void FixGravityTree::evaluate()
+{
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  double **x = atom->x;
+  std::vector<double> xl, ml, rl;
+  std::vector<long> il;
+  std::vector<int> local;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    local.push_back(i);
+    double u[3];
+    domain->unmap(x[i], atom->image[i], u);
+    xl.insert(xl.end(), {u[0], u[1], u[2]});
+    ml.push_back(atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
+    rl.push_back(atom->radius_flag ? atom->radius[i] : 0.0);
+    il.push_back(static_cast<long>(atom->tag[i]));
+  }
+  const int n = static_cast<int>(local.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int ntotal = 0;
+  for (int p = 0; p < comm->nprocs; p++) {
+    displs[p] = ntotal;
+    ntotal += counts[p];
+  }
+  std::vector<double> xa(3 * ntotal), ma(ntotal), ra(ntotal);
+  std::vector<long> ia(ntotal);
+  MPI_Allgatherv(ml.data(), n, MPI_DOUBLE, ma.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 world);
+  MPI_Allgatherv(rl.data(), n, MPI_DOUBLE, ra.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 world);
+  MPI_Allgatherv(il.data(), n, MPI_LONG, ia.data(), counts.data(), displs.data(), MPI_LONG, world);
+  for (int p = 0; p < comm->nprocs; p++) {
+    counts[p] *= 3;
+    displs[p] *= 3;
+  }
+  MPI_Allgatherv(xl.data(), 3 * n, MPI_DOUBLE, xa.data(), counts.data(), displs.data(),
+                 MPI_DOUBLE, world);
+
+  std::vector<double> a(3 * n), phi(n);
+  used_tree = method == TREE || (method == AUTO && ntotal > auto_threshold);
+  long count = 0;
+  if (used_tree) {
+    HardSphere::GravityTree tree(order);
+    tree.build(ntotal, xa.data(), ma.data(), ra.data(), ia.data());
+    tree.field(n, xl.data(), rl.data(), il.data(), theta, a.data(), phi.data(), &count);
+  } else {
+    HardSphere::gravity_direct(n, xl.data(), rl.data(), il.data(), ntotal, xa.data(), ma.data(),
+                               ra.data(), ia.data(), a.data(), phi.data());
+    count = static_cast<long>(n) * (ntotal - 1);
+  }
+  MPI_Allreduce(&count, &interactions, 1, MPI_LONG, MPI_SUM, world);
+  for (int k = 0; k < nlocal; k++)
+    for (int c = 0; c < 4; c++) field[k][c] = 0.0;
+  for (int k = 0; k < n; k++) {
+    const int i = local[k];
+    for (int c = 0; c < 3; c++) field[i][c] = a[3 * k + c];
+    field[i][3] = phi[k];
+  }
+  have_field = true;
+}
+
+void FixGravityTree::apply(int vflag)
+{
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  double **f = atom->f, **x = atom->x;
+  const double ftm2v = force->ftm2v, mvv2e = force->mvv2e;
+  energy = 0.0;
+  double v[6];
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+    double fi[3];
+    for (int c = 0; c < 3; c++) {
+      fi[c] = G * m * field[i][c] / ftm2v;
+      f[i][c] += fi[c];
+    }
+    energy += 0.5 * G * m * field[i][3] * mvv2e;
+    if (evflag) {
+      double u[3];
+      domain->unmap(x[i], atom->image[i], u);
+      v[0] = u[0] * fi[0];
+      v[1] = u[1] * fi[1];
+      v[2] = u[2] * fi[2];
+      v[3] = u[0] * fi[1];
+      v[4] = u[0] * fi[2];
+      v[5] = u[1] * fi[2];
+      v_tally(i, v);
+    }
+  }
+  (void) vflag;
+}
+
+double FixGravityTree::compute_scalar()
+{
+  MPI_Allreduce(&energy, &energy_all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return energy_all;
+}
+
+// 1 method used (0 direct, 1 tree), 2 interactions in the last evaluation, 3 G
+double FixGravityTree::compute_vector(int n)
+{
+  if (n == 0) return used_tree;
+  if (n == 1) return static_cast<double>(interactions);
+  return G;
+}
+
+double FixGravityTree::memory_usage()
+{
+  return 4.0 * atom->nmax * sizeof(double);
+}
+
+void FixGravityTree::grow_arrays(int nmax)
+{
+  memory->grow(field, nmax, 4, "gravity/tree:field");
+}
+
+void FixGravityTree::copy_arrays(int i, int j, int)
+{
+  for (int c = 0; c < 4; c++) field[j][c] = field[i][c];
+}
+
+int FixGravityTree::pack_exchange(int i, double *buf)
+{
+  for (int c = 0; c < 4; c++) buf[c] = field[i][c];
+  return 4;
+}
+
+int FixGravityTree::unpack_exchange(int nlocal, double *buf)
+{
+  for (int c = 0; c < 4; c++) field[nlocal][c] = buf[c];
+  return 4;
+}

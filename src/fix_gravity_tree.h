@@ -1,0 +1,52 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   HARDSPHERE - hard-sphere granular dynamics for LAMMPS
+   Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
+------------------------------------------------------------------------- */
+
+// fix gravity/tree: Newtonian self-gravity between the atoms of a group, by exact direct
+// summation or a Barnes-Hut octree (src/hs_gravity.*), with its potential energy and virial.
+
+#ifndef LMP_FIX_GRAVITY_TREE_H
+#define LMP_FIX_GRAVITY_TREE_H
+
+#include "fix.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixGravityTree : public Fix {
+ public:
+  FixGravityTree(class LAMMPS *, int, char **);
+  ~FixGravityTree() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+
+ private:
+  enum { DIRECT, TREE, AUTO };
+  double G;
+  int method, order, every;
+  double theta;
+  int auto_threshold;    // auto: direct sum up to this many atoms
+  double **field;        // per atom: acceleration / G (3) and potential / G (1)
+  double energy, energy_all;
+  int used_tree;         // the method of the last evaluation
+  long interactions;
+  bool have_field;
+
+  void evaluate();
+  void apply(int);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

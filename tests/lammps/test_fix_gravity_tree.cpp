@@ -1,0 +1,149 @@
+// Tests of fix gravity/tree through LAMMPS input. The oracle is built from LAMMPS's own styles
+// only: pair_style coul/cut with charges q_i = m_i sqrt(G / qqr2e) and dielectric -1 is
+// Newtonian gravity (attractive, 1/r^2), for spheres that do not overlap.
+
+#include "hs_testing.h"
+
+#include "atom.h"
+#include "compute.h"
+#include "fix.h"
+#include "force.h"
+#include "modify.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <vector>
+
+namespace {
+
+// forces of the local atoms by atom ID, gathered on every rank
+std::map<int, std::array<double, 3>> forces_by_id(LAMMPS_NS::LAMMPS *lmp)
+{
+  const int n = static_cast<int>(lmp->atom->natoms);
+  std::vector<double> loc(3 * n, 0.0), all(3 * n, 0.0);
+  for (int i = 0; i < lmp->atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) loc[3 * (lmp->atom->tag[i] - 1) + k] = lmp->atom->f[i][k];
+  MPI_Allreduce(loc.data(), all.data(), 3 * n, MPI_DOUBLE, MPI_SUM, lmp->world);
+  std::map<int, std::array<double, 3>> out;
+  for (int i = 0; i < n; i++) out[i + 1] = {all[3 * i], all[3 * i + 1], all[3 * i + 2]};
+  return out;
+}
+
+}    // namespace
+
+class GravityTest : public LAMMPSFixture {
+ protected:
+  // N spheres of varied masses at hashed, nearly uniform positions in a cube (the same on any
+  // number of ranks), too small to overlap
+  void cloud(int n)
+  {
+    commands({"units lj", "atom_style hybrid sphere charge", "atom_modify map array",
+              "boundary f f f", "region b block -12 12 -12 12 -12 12", "create_box 1 b"});
+    for (int k = 1; k <= n; k++) {
+      auto hash = [](double s) { return 20.0 * (s - std::floor(s)) - 10.0; };    // uniform
+      const double x = hash(std::sin(k * 12.9898) * 43758.5453),
+                   y = hash(std::sin(k * 78.233) * 43758.5453),
+                   z = hash(std::sin(k * 37.719) * 43758.5453);
+      command(fmt::format("create_atoms 1 single {} {} {} units box", x, y, z));
+    }
+    commands({"set group all diameter 0.01", "variable m atom 1.0+0.5*sin(id*3.1)",
+              "set group all mass v_m", "comm_modify cutoff 50"});
+  }
+};
+
+TEST_F(GravityTest, DirectSumEqualsCoulCutOracle)
+{
+  const double G = 2.5;
+  cloud(400);
+  commands({"pair_style zero 1.0", "pair_coeff * *",
+            fmt::format("fix g all gravity/tree G {} method direct", G), "fix nve all nve",
+            "thermo_style custom step pe", "run 0 post no"});
+  const auto fg = forces_by_id(lmp);
+  const double pe_g = lmp->modify->get_fix_by_id("g")->compute_scalar();
+  EXPECT_EQ(lmp->modify->get_fix_by_id("g")->compute_vector(0), 0.0);    // direct
+  // the oracle
+  const double qqr2e = lmp->force->qqr2e;
+  commands({"unfix g", fmt::format("variable q atom mass*sqrt({}/{})", G, qqr2e),
+            "set group all charge v_q", "pair_style coul/cut 100.0", "pair_coeff * *",
+            "dielectric -1.0", "compute pe all pe pair", "thermo_style custom step c_pe",
+            "run 0 post no"});
+  const auto fc = forces_by_id(lmp);
+  double worst = 0.0;
+  for (const auto &p : fg) {
+    const auto &a = p.second, &b = fc.at(p.first);
+    const double norm = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    for (int k = 0; k < 3; k++) worst = std::max(worst, std::fabs(a[k] - b[k]) / norm);
+  }
+  EXPECT_LT(worst, 1e-12);
+  const double pe_c = lmp->modify->get_compute_by_id("pe")->compute_scalar();
+  EXPECT_NEAR(pe_g, pe_c, 1e-12 * std::fabs(pe_c));
+  EXPECT_LT(pe_g, 0.0);
+}
+
+TEST_F(GravityTest, TreeAgreesWithDirectSum)
+{
+  cloud(3000);
+  commands({"pair_style zero 1.0", "pair_coeff * *", "fix g all gravity/tree G 1 method direct",
+            "fix nve all nve", "run 0 post no"});
+  const auto fd = forces_by_id(lmp);
+  commands({"unfix g", "fix g all gravity/tree G 1 method tree theta 0.5", "run 0 post no"});
+  EXPECT_EQ(lmp->modify->get_fix_by_id("g")->compute_vector(0), 1.0);    // tree
+  const auto ft = forces_by_id(lmp);
+  std::vector<double> err;
+  double sum[3] = {0.0, 0.0, 0.0}, scale = 0.0;
+  for (const auto &p : fd) {
+    const auto &a = ft.at(p.first), &b = p.second;
+    double e2 = 0.0, b2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+      e2 += (a[k] - b[k]) * (a[k] - b[k]);
+      b2 += b[k] * b[k];
+      sum[k] += a[k];
+    }
+    err.push_back(std::sqrt(e2 / b2));
+    scale += std::sqrt(b2);
+  }
+  std::sort(err.begin(), err.end());
+  EXPECT_LT(err[err.size() / 2], 1e-3);
+  EXPECT_LT(err[static_cast<size_t>(0.99 * err.size())], 5e-3);
+  EXPECT_LT(std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / scale, 1e-3);
+}
+
+TEST_F(GravityTest, TwoBodyOrbitWithHardSphereIntegrator)
+{
+  // equal masses 1 at +-1 on a circular orbit, G = 1: w^2 = G m / (4 a^3), period 4 pi
+  commands({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
+            "region b block -5 5 -5 5 -5 5", "create_box 1 b", "create_atoms 1 single 1 0 0",
+            "create_atoms 1 single -1 0 0", "set group all diameter 0.1",
+            "set group all mass 1.0", "comm_modify vel yes cutoff 5"});
+  const double w = 0.5, P = 2 * M_PI / w;
+  commands({fmt::format("set atom 1 vx 0 vy {} vz 0", w), fmt::format("set atom 2 vx 0 vy {} vz 0", -w),
+            "pair_style hardsphere", "pair_coeff * * 1.0 1.0",
+            "fix hs all nve/hardsphere", "fix g all gravity/tree G 1 method direct",
+            fmt::format("timestep {}", P / 2000), "compute ke all ke",
+            "run 0 post no"});
+  const double e0 = lmp->modify->get_compute_by_id("ke")->compute_scalar() +
+      lmp->modify->get_fix_by_id("g")->compute_scalar();
+  command("run 20000 post no");    // 10 orbits
+  const double e1 = lmp->modify->get_compute_by_id("ke")->compute_scalar() +
+      lmp->modify->get_fix_by_id("g")->compute_scalar();
+  EXPECT_NEAR(e1 / e0, 1.0, 1e-5);
+  // after 10 whole periods body 1 is back at (1, 0)
+  for (int i = 0; i < lmp->atom->nlocal; i++)
+    if (lmp->atom->tag[i] == 1) {
+      EXPECT_NEAR(lmp->atom->x[i][0], 1.0, 1e-3);
+      EXPECT_NEAR(lmp->atom->x[i][1], 0.0, 1e-2);
+    }
+}
+
+TEST_F(GravityTest, BadInput)
+{
+  cloud(10);
+  EXPECT_LMP_ERROR("G = -1 must be > 0", command("fix g all gravity/tree G -1"));
+  EXPECT_LMP_ERROR("theta = 1.5 must be in \\(0, 1\\)", command("fix g all gravity/tree G 1 theta 1.5"));
+  EXPECT_LMP_ERROR("method fast is unknown", command("fix g all gravity/tree G 1 method fast"));
+  EXPECT_LMP_ERROR("needs the G keyword in units lj", command("fix g all gravity/tree"));
+  EXPECT_LMP_ERROR("order = 1 must be 0", command("fix g all gravity/tree G 1 order 1"));
+  EXPECT_LMP_ERROR("Unknown fix gravity/tree keyword soft", command("fix g all gravity/tree G 1 soft 1"));
+}
