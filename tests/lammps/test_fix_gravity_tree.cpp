@@ -8,6 +8,7 @@
 #include "compute.h"
 #include "fix.h"
 #include "force.h"
+#include "input.h"
 #include "modify.h"
 
 #include <algorithm>
@@ -33,24 +34,28 @@ std::map<int, std::array<double, 3>> forces_by_id(LAMMPS_NS::LAMMPS *lmp)
 
 }    // namespace
 
+// N spheres of varied masses at hashed, nearly uniform positions in a cube (the same on any
+// number of ranks), too small to overlap
+std::vector<std::string> cloud_commands(int n)
+{
+  std::vector<std::string> c = {"units lj", "atom_style hybrid sphere charge",
+                                "atom_modify map array", "boundary f f f",
+                                "region b block -12 12 -12 12 -12 12", "create_box 1 b"};
+  auto hash = [](double s) { return 20.0 * (s - std::floor(s)) - 10.0; };    // uniform
+  for (int k = 1; k <= n; k++)
+    c.push_back(fmt::format("create_atoms 1 single {:.17g} {:.17g} {:.17g} units box",
+                            hash(std::sin(k * 12.9898) * 43758.5453),
+                            hash(std::sin(k * 78.233) * 43758.5453),
+                            hash(std::sin(k * 37.719) * 43758.5453)));
+  for (const char *l : {"set group all diameter 0.01", "variable m atom 1.0+0.5*sin(id*3.1)",
+                        "set group all mass v_m", "comm_modify cutoff 50"})
+    c.push_back(l);
+  return c;
+}
+
 class GravityTest : public LAMMPSFixture {
  protected:
-  // N spheres of varied masses at hashed, nearly uniform positions in a cube (the same on any
-  // number of ranks), too small to overlap
-  void cloud(int n)
-  {
-    commands({"units lj", "atom_style hybrid sphere charge", "atom_modify map array",
-              "boundary f f f", "region b block -12 12 -12 12 -12 12", "create_box 1 b"});
-    for (int k = 1; k <= n; k++) {
-      auto hash = [](double s) { return 20.0 * (s - std::floor(s)) - 10.0; };    // uniform
-      const double x = hash(std::sin(k * 12.9898) * 43758.5453),
-                   y = hash(std::sin(k * 78.233) * 43758.5453),
-                   z = hash(std::sin(k * 37.719) * 43758.5453);
-      command(fmt::format("create_atoms 1 single {} {} {} units box", x, y, z));
-    }
-    commands({"set group all diameter 0.01", "variable m atom 1.0+0.5*sin(id*3.1)",
-              "set group all mass v_m", "comm_modify cutoff 50"});
-  }
+  void cloud(int n) { commands(cloud_commands(n)); }
 };
 
 TEST_F(GravityTest, DirectSumEqualsCoulCutOracle)
@@ -135,6 +140,32 @@ TEST_F(GravityTest, TwoBodyOrbitWithHardSphereIntegrator)
       EXPECT_NEAR(lmp->atom->x[i][0], 1.0, 1e-3);
       EXPECT_NEAR(lmp->atom->x[i][1], 0.0, 1e-2);
     }
+}
+
+// The same forces on any number of ranks as on one (the tree's sums only change order)
+TEST_F(GravityTest, SameForcesOnAnyRankCount)
+{
+  const std::vector<std::string> run = {"pair_style zero 1.0", "pair_coeff * *", "fix nve all nve",
+                                        "fix g all gravity/tree G 1 method tree theta 0.5",
+                                        "run 0 post no"};
+  auto *ref = serial_reference();
+  for (const auto &l : cloud_commands(1500)) ref->input->one(l);
+  for (const auto &l : run) ref->input->one(l);
+  const auto fs = forces_by_id(ref);
+  const double es = ref->modify->get_fix_by_id("g")->compute_scalar();
+  delete ref;
+  create();
+  cloud(1500);
+  commands(run);
+  const auto fm = forces_by_id(lmp);
+  double worst = 0.0;
+  for (const auto &p : fs) {
+    const auto &a = p.second, &b = fm.at(p.first);
+    const double norm = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    for (int k = 0; k < 3; k++) worst = std::max(worst, std::fabs(a[k] - b[k]) / norm);
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_NEAR(lmp->modify->get_fix_by_id("g")->compute_scalar(), es, 1e-12 * std::fabs(es));
 }
 
 TEST_F(GravityTest, BadInput)
