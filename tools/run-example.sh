@@ -9,10 +9,12 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 name=${1:-seed_monolayer}
 [ $# -gt 0 ] && shift
+# the build first: on a fresh machine it also installs what the examples need (python3 and its
+# numpy and matplotlib included)
+eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"
 if [ -f "$here/examples/$name/run.sh" ] && [ -z "${HS_DECK_ONLY:-}" ]; then
   exec bash "$here/examples/$name/run.sh" "$@"
 fi
-eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"
 dir=$here/examples/$name
 input=$(ls "$dir"/in.* | head -n 1)
 [ -f "$input" ] || { echo "no input deck in $dir" >&2; exit 1; }

@@ -32,6 +32,19 @@ std::map<int, std::array<double, 3>> forces_by_id(LAMMPS_NS::LAMMPS *lmp)
   return out;
 }
 
+// the largest component difference of two force sets, relative to each force of the second
+double max_relative_difference(const std::map<int, std::array<double, 3>> &fa,
+                               const std::map<int, std::array<double, 3>> &fb)
+{
+  double worst = 0.0;
+  for (const auto &p : fa) {
+    const auto &a = p.second, &b = fb.at(p.first);
+    const double norm = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    for (int k = 0; k < 3; k++) worst = std::max(worst, std::fabs(a[k] - b[k]) / norm);
+  }
+  return worst;
+}
+
 }    // namespace
 
 // N spheres of varied masses at hashed, nearly uniform positions in a cube (the same on any
@@ -74,14 +87,7 @@ TEST_F(GravityTest, DirectSumEqualsCoulCutOracle)
             "set group all charge v_q", "pair_style coul/cut 100.0", "pair_coeff * *",
             "dielectric -1.0", "compute pe all pe pair", "thermo_style custom step c_pe",
             "run 0 post no"});
-  const auto fc = forces_by_id(lmp);
-  double worst = 0.0;
-  for (const auto &p : fg) {
-    const auto &a = p.second, &b = fc.at(p.first);
-    const double norm = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
-    for (int k = 0; k < 3; k++) worst = std::max(worst, std::fabs(a[k] - b[k]) / norm);
-  }
-  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(max_relative_difference(fg, forces_by_id(lmp)), 1e-12);
   const double pe_c = lmp->modify->get_compute_by_id("pe")->compute_scalar();
   EXPECT_NEAR(pe_g, pe_c, 1e-12 * std::fabs(pe_c));
   EXPECT_LT(pe_g, 0.0);
@@ -157,14 +163,7 @@ TEST_F(GravityTest, SameForcesOnAnyRankCount)
   create();
   cloud(1500);
   commands(run);
-  const auto fm = forces_by_id(lmp);
-  double worst = 0.0;
-  for (const auto &p : fs) {
-    const auto &a = p.second, &b = fm.at(p.first);
-    const double norm = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    for (int k = 0; k < 3; k++) worst = std::max(worst, std::fabs(a[k] - b[k]) / norm);
-  }
-  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(max_relative_difference(forces_by_id(lmp), fs), 1e-12);
   EXPECT_NEAR(lmp->modify->get_fix_by_id("g")->compute_scalar(), es, 1e-12 * std::fabs(es));
 }
 
