@@ -228,3 +228,69 @@ TEST(GravityDirect, TwoBodyCircularOrbit)
   EXPECT_LT(worst_de, 1e-5);
   EXPECT_NEAR(std::hypot(x[0] - x[3], x[1] - x[4]), 2 * a, 1e-4);
 }
+
+// A Plummer sphere (N = 1000, Henon units, radii 0.01: close pairs overlap and are softened)
+// integrated with leapfrog over about one crossing time: the tree's energy drift is of the
+// order of the direct sum's (the self-gravity issue's test).
+TEST(GravityTree, PlummerSphereEnergyDriftLikeDirectSum)
+{
+  const int n = 1000;
+  std::mt19937_64 g(42);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double a = 3.0 * M_PI / 16.0;
+  Cloud c;
+  std::vector<double> v;
+  while (c.n() < n) {
+    const double X = u(g);
+    if (X < 1e-3) continue;
+    const double r = a / std::sqrt(std::pow(X, -2.0 / 3.0) - 1.0);
+    if (r > 10.0) continue;
+    const double ct = 2.0 * u(g) - 1.0, ph = 2.0 * M_PI * u(g), st = std::sqrt(1 - ct * ct);
+    double q, y;
+    do {
+      q = u(g);
+      y = 0.1 * u(g);
+    } while (y > q * q * std::pow(1.0 - q * q, 3.5));
+    const double ve = q * std::sqrt(2.0) * std::pow(r * r + a * a, -0.25);
+    const double ct2 = 2.0 * u(g) - 1.0, ph2 = 2.0 * M_PI * u(g), st2 = std::sqrt(1 - ct2 * ct2);
+    c.add(r * st * std::cos(ph), r * st * std::sin(ph), r * ct, 1.0 / n, 0.005);
+    v.insert(v.end(), {ve * st2 * std::cos(ph2), ve * st2 * std::sin(ph2), ve * ct2});
+  }
+  auto drift = [&](bool tree_mode) {
+    std::vector<double> x = c.x, w = v, acc(3 * n), phi(n);
+    auto field = [&]() {
+      if (tree_mode) {
+        GravityTree t(2);
+        t.build(n, x.data(), c.m.data(), c.r.data(), c.id.data());
+        t.field(n, x.data(), c.r.data(), c.id.data(), 0.5, acc.data(), phi.data());
+      } else
+        gravity_direct(n, x.data(), c.r.data(), c.id.data(), n, x.data(), c.m.data(), c.r.data(),
+                       c.id.data(), acc.data(), phi.data());
+    };
+    auto energy = [&]() {
+      double e = 0.0;
+      for (int i = 0; i < n; i++)
+        e += 0.5 * c.m[i] * (phi[i] + w[3 * i] * w[3 * i] + w[3 * i + 1] * w[3 * i + 1] +
+                             w[3 * i + 2] * w[3 * i + 2]);
+      return e;
+    };
+    field();
+    const double e0 = energy();
+    const double dt = 1.0 / 256.0;
+    double worst = 0.0;
+    for (int s = 0; s < 512; s++) {
+      for (int k = 0; k < 3 * n; k++) w[k] += 0.5 * dt * acc[k];
+      for (int k = 0; k < 3 * n; k++) x[k] += dt * w[k];
+      field();
+      for (int k = 0; k < 3 * n; k++) w[k] += 0.5 * dt * acc[k];
+      worst = std::max(worst, std::fabs(energy() / e0 - 1.0));
+    }
+    return std::make_pair(worst, e0);
+  };
+  const auto d = drift(false), t = drift(true);
+  std::printf("Plummer N = %d, E0 = %.4f: relative energy error direct %.2e, tree %.2e\n", n,
+              d.second, d.first, t.first);
+  EXPECT_NEAR(d.second, -0.25, 0.03);    // Henon units: E = -1/4 (sampling noise)
+  EXPECT_LT(d.first, 1e-3);
+  EXPECT_LT(t.first, 3.0 * d.first + 1e-4);
+}
