@@ -25,19 +25,13 @@ ROOT = os.path.abspath(os.path.join(HERE, ".."))
 EX = os.path.join(ROOT, "examples", "seed_monolayer")
 OUT = os.path.join(HERE, "out", "seed")
 QUICK = "--quick" in sys.argv
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from hslammps import build_env, thermo_rows  # noqa: E402
 T_FULL = 4.0 if QUICK else 40.0
 T_STIFF = 0.002 if QUICK else 0.01
 
 
-def env():
-    r = subprocess.run(["bash", os.path.join(ROOT, "tools", "build.sh"), os.path.join(ROOT, "build")],
-                       capture_output=True, text=True, check=True)
-    kv = dict(l.split("=", 1) for l in r.stdout.splitlines() if "=" in l)
-    return os.path.join(kv["LAMMPS_PREFIX"], "bin", "lmp"), os.path.join(kv["HARDSPHERE_BUILD"],
-                                                                           "hardsphereplugin.so")
-
-
-LMP, PLUGIN = env()
+LMP, PLUGIN, HSANALYSE = build_env()
 
 
 def lmp(deck, name, np=1, **var):
@@ -54,27 +48,6 @@ def lmp(deck, name, np=1, **var):
     if r.returncode != 0:
         sys.exit(f"{name} failed: " + open(os.path.join(OUT, f"log.{name}")).read()[-2000:])
     return wall, open(os.path.join(OUT, f"log.{name}")).read()
-
-
-def thermo(log, first=None, last=None):
-    """Thermo rows (dicts by column name) of a log, all runs together."""
-    rows, cols = [], None
-    for line in log.splitlines():
-        w = line.split()
-        if w[:2] == ["Step", "Time"]:
-            cols = w
-            continue
-        if cols:
-            try:
-                vals = [float(x) for x in w]
-            except ValueError:
-                cols = None
-                continue
-            if len(vals) == len(cols):
-                rows.append(dict(zip(cols, vals)))
-            else:
-                cols = None
-    return rows
 
 
 def mean(rows, key, t0=None, t1=None):
@@ -101,17 +74,16 @@ def main():
     # observables over 1 s (thermo every 1e-3 s), MSD from the trajectory
     wall, log = lmp(os.path.join(EX, "in.shake"), "hs_1s", restart=shaken, coeffs=coeffs, T=1.0,
                     tspeed=0.01, thermo_dt=0.001, traj="hs_1s.dump")
-    hs = thermo(log)
-    ana = os.path.join(os.path.dirname(PLUGIN), "hsanalyse")
-    msd = subprocess.run([ana, "msd", "hs_1s.dump", "--plane", "z", "--lags", "all"], cwd=OUT,
+    hs = thermo_rows(log)
+    msd = subprocess.run([HSANALYSE, "msd", "hs_1s.dump", "--plane", "z", "--lags", "all"], cwd=OUT,
                          capture_output=True, text=True, check=True).stdout.splitlines()
     hs_msd1 = float([l for l in msd if not l.startswith("#")][-1].split()[2])
     granular = os.path.join(HERE, "in.seed_granular")
     ws, logs = lmp(granular, "gran_stiff", restart=shaken, soft=1, dt=2e-7, T=T_STIFF, nthermo=50)
-    st = thermo(logs)
+    st = thermo_rows(logs)
     wsoft, logsoft = lmp(granular, "gran_soft", restart=shaken, soft=1e4, dt=8e-6, T=1.0,
                          nthermo=1000)
-    so = thermo(logsoft)
+    so = thermo_rows(logsoft)
     w = T_STIFF
     lines = [
         "# Seed study, vibration phase at 10 %: hard spheres against GRANULAR soft spheres", "",

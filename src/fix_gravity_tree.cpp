@@ -123,7 +123,7 @@ void FixGravityTree::post_force(int vflag)
 {
   v_init(vflag);
   if (!have_field || update->ntimestep % every == 0) evaluate();
-  apply(vflag);
+  apply();
 }
 
 // the field at the local atoms of the group, from all atoms of the group
@@ -190,7 +190,7 @@ void FixGravityTree::evaluate()
   have_field = true;
 }
 
-void FixGravityTree::apply(int vflag)
+void FixGravityTree::apply()
 {
   const int nlocal = atom->nlocal;
   const int *mask = atom->mask;
@@ -219,7 +219,6 @@ void FixGravityTree::apply(int vflag)
       v_tally(i, v);
     }
   }
-  (void) vflag;
 }
 
 double FixGravityTree::compute_scalar()

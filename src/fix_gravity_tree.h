@@ -44,7 +44,7 @@ class FixGravityTree : public Fix {
   bool have_field;
 
   void evaluate();
-  void apply(int);
+  void apply();
 };
 
 }    // namespace LAMMPS_NS

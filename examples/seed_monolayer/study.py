@@ -39,6 +39,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 G0 = 9.8
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from hslammps import build_env  # noqa: E402
 
 # Table 2 of the paper: small-particle share of the covered area (%), total coverage (%),
 # number of particles
@@ -91,14 +93,7 @@ class Runner:
         self.args = args
         self.out = os.path.abspath(args.out)
         os.makedirs(self.out, exist_ok=True)
-        env = subprocess.run(["bash", os.path.join(ROOT, "tools", "build.sh"),
-                              os.path.join(ROOT, "build")], capture_output=True, text=True)
-        if env.returncode != 0:
-            sys.exit(env.stdout + env.stderr)
-        kv = dict(l.split("=", 1) for l in env.stdout.splitlines() if "=" in l)
-        self.lmp = os.path.join(kv["LAMMPS_PREFIX"], "bin", "lmp")
-        self.plugin = os.path.join(kv["HARDSPHERE_BUILD"], "hardsphereplugin.so")
-        self.hsanalyse = os.path.join(kv["HARDSPHERE_BUILD"], "hsanalyse")
+        self.lmp, self.plugin, self.hsanalyse = build_env()
         self.rows = []
         self.t0 = time.time()
 

@@ -26,6 +26,8 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from hslammps import thermo_rows  # noqa: E402
 DECKS = os.path.join(ROOT, "examples", "seed_monolayer")
 REF = os.path.join(HERE, "seed_shake.ref.json")
 PREP = {"nlarge": 102, "nsmall": 25, "L0": 0.040, "L1": 0.032, "tmelt": 0.2, "tsettle": 0.2}
@@ -50,32 +52,15 @@ def run(lmp, plugin, deck, cwd, variables):
 
 def observables(log):
     """Time averages over the thermo rows of the shaking (after the first row)."""
-    rows, cols, header = [], None, None
-    for line in log.splitlines():
-        w = line.split()
-        if w[:2] == ["Step", "Time"]:
-            cols = header = w
-            continue
-        if cols is None:
-            continue
-        try:
-            vals = [float(x) for x in w]
-        except ValueError:
-            vals = None
-        if vals is not None and len(vals) == len(cols):
-            rows.append(vals)
-        else:
-            cols = None
-    c = {k: i for i, k in enumerate(header or [])}
-    rows = sorted({r[0]: r for r in rows}.values())  # one row per step (runs overlap)
+    rows = thermo_rows(log)
     if len(rows) < 10:
         sys.exit("too few thermo rows in the shaking log")
-    t0, t1 = rows[0][c["Time"]], rows[-1][c["Time"]]
+    first, last = rows[0], rows[-1]
     body = rows[1:]
-    mean = lambda k: sum(r[c[k]] for r in body) / len(body)
-    out = {"collision_rate": (rows[-1][c["f_hs[2]"]] - rows[0][c["f_hs[2]"]]) / (t1 - t0),
-           "plate_rate": (rows[-1][c["f_plates[2]"]] - rows[0][c["f_plates[2]"]]) / (t1 - t0),
-           "dissipation": (rows[-1][c["f_hs[7]"]] - rows[0][c["f_hs[7]"]]) / (t1 - t0),
+    mean = lambda k: sum(r[k] for r in body) / len(body)
+    rate = lambda k: (last[k] - first[k]) / (last["Time"] - first["Time"])
+    out = {"collision_rate": rate("f_hs[2]"), "plate_rate": rate("f_plates[2]"),
+           "dissipation": rate("f_hs[7]"),
            "ke": mean("c_ke"), "vh": mean("c_vh"), "gb": mean("c_p[2]")}
     return out
 
