@@ -183,6 +183,7 @@ void FixNVEHardsphere::init()
 
 void FixNVEHardsphere::reset_dt()
 {
+  engine->invalidate();
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
   for (int d = 0; d < 3; d++) gdrift[d] = (drift_mode == BALLISTIC) ? gravity[d] : 0.0;
@@ -195,6 +196,9 @@ double FixNVEHardsphere::current_time() const
 
 void FixNVEHardsphere::setup(int /*vflag*/)
 {
+  // each run starts its predictions afresh (so that a run continued from a restart file
+  // repeats the uninterrupted one exactly)
+  engine->invalidate();
   check_overlaps();
 }
 
@@ -250,11 +254,20 @@ void FixNVEHardsphere::gather()
     return recvbuf[(size_t) NPACK * a] < recvbuf[(size_t) NPACK * b];
   });
   engine->resize(n);
+  if (engine_tags.size() != (size_t) n) {
+    engine_tags.assign(n, -1);
+    engine->invalidate();
+  }
   const int mystart = displs[comm->me] / NPACK, myend = mystart + nmine;
   slot_of.resize(nmine);
   for (int s = 0; s < n; s++) {
     const int k = order[s];
     const double *b = &recvbuf[(size_t) NPACK * k];
+    const auto tag = (tagint) b[0];
+    if (engine_tags[s] != tag) {
+      engine_tags[s] = tag;
+      engine->invalidate();
+    }
     engine->type[s] = (int) b[1];
     for (int d = 0; d < 3; d++) {
       engine->x[3 * s + d] = b[2 + d];
@@ -368,7 +381,9 @@ void FixNVEHardsphere::initial_integrate(int vflag)
 {
   kick();
 
-  // drift with collisions
+  // drift with collisions; predictions are kept from step to step and started afresh every
+  // REFRESH steps (bounding the engine's internal clock) and after every restart file written
+  if (update->ntimestep % REFRESH == 0) engine->invalidate();
   gather();
   // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
   HardSphere::StepStats st = engine->step(dtv, gdrift, current_time() - dtv);
@@ -470,6 +485,8 @@ tagint FixNVEHardsphere::tag_of(int s) const
 
 void FixNVEHardsphere::write_restart(FILE *fp)
 {
+  // the continued run starts its predictions afresh at this step: so does this one
+  engine->invalidate();
   if (comm->me == 0) {
     int size = NTOTALS * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);

@@ -67,6 +67,7 @@ class FixNVEHardsphere : public Fix {
   double gravity[3], gdrift[3];
   double vmin, tc;
   int maxevents;
+  static constexpr int REFRESH = 1000;    // steps between fresh starts of the predictions
   double dtv, dtf;
   bool spin;
   int nwarn;
@@ -85,6 +86,7 @@ class FixNVEHardsphere : public Fix {
 
   // gather buffers
   std::vector<int> counts, displs, order, slot_of;
+  std::vector<tagint> engine_tags;    // atom IDs in engine order at the last gather
   std::vector<double> sendbuf, recvbuf;
 
   void kick();

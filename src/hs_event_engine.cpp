@@ -26,6 +26,7 @@ bool CoeffTable::any_rough() const
 
 void EventEngine::resize(int nnew)
 {
+  if (nnew != n) fresh_ = true;
   n = nnew;
   x.resize(3 * n);
   v.resize(3 * n);
@@ -48,73 +49,12 @@ void EventEngine::set_box(const double *lo, const double *hi, const bool *period
   }
 }
 
-void EventEngine::wrap_positions()
+double EventEngine::mean_neighbours() const
 {
-  x0_ = x;
-  for (int d = 0; d < 3; d++) {
-    if (!periodic_[d]) continue;
-    const double len = hi_[d] - lo_[d];
-    for (int i = 0; i < n; i++) {
-      double &c = x0_[3 * i + d];
-      if (c < lo_[d] || c >= hi_[d]) {
-        c -= len * std::floor((c - lo_[d]) / len);
-        if (c >= hi_[d] || c < lo_[d]) c = lo_[d];
-      }
-    }
-  }
-}
-
-void EventEngine::build_pairs()
-{
-  double glo[3], ghi[3];
-  for (int d = 0; d < 3; d++) {
-    if (periodic_[d]) {
-      glo[d] = lo_[d];
-      ghi[d] = hi_[d];
-    } else {
-      glo[d] = 1e300;
-      ghi[d] = -1e300;
-      for (int i = 0; i < n; i++) {
-        glo[d] = std::min(glo[d], x0_[3 * i + d]);
-        ghi[d] = std::max(ghi[d], x0_[3 * i + d]);
-      }
-      if (n == 0) glo[d] = ghi[d] = 0.0;
-    }
-  }
-  double bsum = 0.0;
-  for (int i = 0; i < n; i++) bsum += budget_[i];
-  const double bmean = n ? bsum / n : 0.0;
-  // cells somewhat wider than a typical query radius R_i + R_max + 2 b_i: queries then visit
-  // 2 to 3 cells per dimension (measured optimum on the elastic-fluid benchmark)
-  grid_.build(glo, ghi, periodic_, 1.3 * (2.0 * rmax_ + 2.0 * bmean), x0_.data(), n);
-
-  pairs_.clear();
-  for (int i = 0; i < n; i++) {
-    const double bi = budget_[i], ri = radius[i];
-    const double *xi = &x0_[3 * i];
-    grid_.query(xi, ri + rmax_ + 2.0 * bi, [&](int j, const double *off) {
-      if (j == i) return;
-      const double bj = budget_[j];
-      if (bj > bi || (bj == bi && j < i)) return;    // found from j's own query
-      const double s = ri + radius[j] + bi + bj;
-      double d[3] = {x0_[3 * j] + off[0] - xi[0], x0_[3 * j + 1] + off[1] - xi[1],
-                     x0_[3 * j + 2] + off[2] - xi[2]};
-      if (dot3(d, d) >= s * s) return;
-      pairs_.push_back({i, j, {off[0], off[1], off[2]}});
-    });
-  }
-  adj_start_.assign(n + 1, 0);
-  for (const auto &p : pairs_) {
-    adj_start_[p.i + 1]++;
-    adj_start_[p.j + 1]++;
-  }
-  for (int i = 0; i < n; i++) adj_start_[i + 1] += adj_start_[i];
-  adj_.resize(adj_start_[n]);
-  std::vector<int> fill(adj_start_.begin(), adj_start_.end() - 1);
-  for (int p = 0; p < static_cast<int>(pairs_.size()); p++) {
-    adj_[fill[pairs_[p].i]++] = p;
-    adj_[fill[pairs_[p].j]++] = p;
-  }
+  if (n == 0 || nb_.size() < static_cast<size_t>(n)) return 0.0;
+  double sum = 0.0;
+  for (int i = 0; i < n; i++) sum += static_cast<double>(nb_[i].size());
+  return sum / n;
 }
 
 void EventEngine::push(const Event &e)
@@ -123,140 +63,158 @@ void EventEngine::push(const Event &e)
   std::push_heap(heap_.begin(), heap_.end(), std::greater<Event>());
 }
 
+void EventEngine::offset(int64_t img, double *off) const
+{
+  int k[3];
+  unpack_image(img, k);
+  for (int d = 0; d < 3; d++) off[d] = k[d] ? k[d] * len_[d] : 0.0;
+}
+
+// lab position and velocity of sphere i at internal time t
+void EventEngine::state_at(int i, double t, double *xl, double *vl) const
+{
+  const double h = t - tloc_[i];
+  const double hh = 0.5 * h * h;
+  for (int d = 0; d < 3; d++) {
+    xl[d] = xs_[3 * i + d] + vs_[3 * i + d] * h + g_[d] * hh;
+    vl[d] = vs_[3 * i + d] + g_[d] * h;
+  }
+}
+
 void EventEngine::advance(int i, double t)
 {
-  const double dt = t - tloc_[i];
-  if (dt != 0.0) {
-    axpy3(dt, &v[3 * i], &x[3 * i]);
-    tloc_[i] = t;
-  }
+  if (t == tloc_[i]) return;
+  state_at(i, t, &xs_[3 * i], &vs_[3 * i]);
+  tloc_[i] = t;
 }
 
-void EventEngine::predict_pair(int p, double t)
+/* ----------------------------------------------------------------------
+   neighbour shells
+------------------------------------------------------------------------- */
+
+// Add sphere i to the lists of every sphere whose shell overlaps its own (and they to its).
+void EventEngine::link(int i)
 {
-  const Pair &pr = pairs_[p];
-  const int i = pr.i, j = pr.j;
-  const double ti = t - tloc_[i], tj = t - tloc_[j];
-  const double *xi = &x[3 * i], *xj = &x[3 * j], *vi = &v[3 * i], *vj = &v[3 * j];
-  const double dx[3] = {xj[0] + vj[0] * tj + pr.off[0] - xi[0] - vi[0] * ti,
-                        xj[1] + vj[1] * tj + pr.off[1] - xi[1] - vi[1] * ti,
-                        xj[2] + vj[2] * tj + pr.off[2] - xi[2] - vi[2] * ti};
-  const double dv[3] = {vj[0] - vi[0], vj[1] - vi[1], vj[2] - vi[2]};
-  const double dt = pair_contact_time(dx, dv, radius[i] + radius[j]);
+  const double *ci = &c_[3 * i];
+  const double ri = radius[i];
+  grid_.query(ci, ri + rmax_ + 2.0 * delta_, [&](int j, const int *k) {
+    if (j == i) return;
+    const double s = ri + radius[j] + 2.0 * delta_;
+    double d[3];
+    for (int q = 0; q < 3; q++) d[q] = c_[3 * j + q] + k[q] * len_[q] - ci[q];
+    if (dot3(d, d) >= s * s) return;
+    const int mk[3] = {-k[0], -k[1], -k[2]};
+    nb_[i].push_back({j, pack_image(k)});
+    nb_[j].push_back({i, pack_image(mk)});
+  });
+}
+
+// Sphere i gets a new shell about its current position (state at its local time).
+void EventEngine::rebuild(int i, StepStats &st)
+{
+  for (const Neighbour &e : nb_[i]) {
+    std::vector<Neighbour> &l = nb_[e.j];
+    const int64_t back = negate_image(e.img);
+    for (size_t k = 0; k < l.size(); k++)
+      if (l[k].j == i && l[k].img == back) {
+        l[k] = l.back();
+        l.pop_back();
+        break;
+      }
+  }
+  nb_[i].clear();
+  for (int d = 0; d < 3; d++) c_[3 * i + d] = xs_[3 * i + d];
+  grid_.insert(i, &c_[3 * i]);
+  link(i);
+  st.expansions++;
+}
+
+/* ----------------------------------------------------------------------
+   predictions
+------------------------------------------------------------------------- */
+
+// Earliest time (conservative) at which sphere i can leave its shell; its state must be at t.
+void EventEngine::predict_shell(int i, double t)
+{
+  double d[3];
+  for (int q = 0; q < 3; q++) d[q] = xs_[3 * i + q] - c_[3 * i + q];
+  const double rem = delta_ - std::sqrt(dot3(d, d));
+  double tx;
+  if (rem <= 0.0)
+    tx = t;
+  else {
+    const double u = std::sqrt(dot3(&vs_[3 * i], &vs_[3 * i]));
+    const double den = u + std::sqrt(u * u + 2.0 * gabs_ * rem);
+    tx = den > 0.0 ? t + 2.0 * rem / den : 1e300;
+  }
+  texit_[i] = tx;
+  if (tx < 1e300) push({tx, i, 0, SHELL, count_[i], 0, 0});
+}
+
+void EventEngine::predict_pair(int a, int b, int64_t img, double t)
+{
+  double xa[3], va[3], xb[3], vb[3], off[3];
+  state_at(a, t, xa, va);
+  state_at(b, t, xb, vb);
+  offset(img, off);
+  const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
+  const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
+  const double dt = pair_contact_time(dx, dv, radius[a] + radius[b]);
   if (dt < 0.0) return;
   const double tc = t + dt;
-  if (tc >= T_) return;
-  push({tc, p, -1, 0, count_[i], count_[j]});
+  // a contact after either sphere leaves its shell is predicted again at that exit
+  if (tc >= texit_[a] || tc >= texit_[b]) return;
+  push({tc, a, b, PAIR, count_[a], count_[b], img});
 }
 
-void EventEngine::lab_state(int i, double t, double *xl, double *vl) const
+void EventEngine::predict_links(int i, double t, int skip, int64_t skip_img)
 {
-  const double dt = t - tloc_[i];
-  const double g[3] = {g_ ? g_[0] : 0.0, g_ ? g_[1] : 0.0, g_ ? g_[2] : 0.0};
-  for (int d = 0; d < 3; d++) {
-    xl[d] = x[3 * i + d] + v[3 * i + d] * dt + 0.5 * g[d] * t * t;
-    vl[d] = v[3 * i + d] + g[d] * t;
-  }
+  for (const Neighbour &e : nb_[i])
+    if (e.j != skip || e.img != skip_img) predict_pair(i, e.j, e.img, t);
+}
+
+void EventEngine::predict_source(int i, int s, double t)
+{
+  const double hz = std::min(texit_[i], t + params_.source_horizon * T_);
+  if (!(hz > t)) return;    // the shell exit at t predicts again
+  double xl[3], vl[3];
+  state_at(i, t, xl, vl);
+  int which = 0;
+  const double tc = sources_[s]->predict(i, t, hz, xl, vl, radius[i], which);
+  if (tc >= t && tc < hz)
+    push({tc, i, 0, s, count_[i], 0, which});
+  else if (hz < texit_[i])
+    push({hz, i, 0, s, count_[i], 0, EventSource::RECHECK});
 }
 
 void EventEngine::predict_sources(int i, double t)
 {
-  if (sources_.empty()) return;
-  double xl[3], vl[3];
-  lab_state(i, t, xl, vl);
-  for (int s = 0; s < static_cast<int>(sources_.size()); s++) {
-    if (!active_[s]) continue;
-    int which = 0;
-    const double tc = sources_[s]->predict(i, t, T_, xl, vl, radius[i], which);
-    if (tc >= t && tc < T_) push({tc, i, s, which, count_[i], 0});
-  }
+  for (int s = 0; s < static_cast<int>(sources_.size()); s++) predict_source(i, s, t);
 }
 
-// Sources that a grown budget may now reach get predictions for every sphere from time t on.
-void EventEngine::activate_sources(double t)
-{
-  const double reach = rmax_ + bmax_ + 0.5 * std::sqrt(g_ ? dot3(g_, g_) : 0.0) * T_ * T_;
-  for (int s = 0; s < static_cast<int>(sources_.size()); s++) {
-    if (active_[s] || !sources_[s]->reachable(bblo_, bbhi_, reach)) continue;
-    active_[s] = 1;
-    double xl[3], vl[3];
-    for (int i = 0; i < n; i++) {
-      lab_state(i, t, xl, vl);
-      int which = 0;
-      const double tc = sources_[s]->predict(i, t, T_, xl, vl, radius[i], which);
-      if (tc >= t && tc < T_) push({tc, i, s, which, count_[i], 0});
-    }
-  }
-}
+/* ----------------------------------------------------------------------
+   events
+------------------------------------------------------------------------- */
 
-void EventEngine::predict_sphere(int i, double t, int skip_pair)
+void EventEngine::collide(const Event &e, StepStats &st)
 {
-  for (int k = adj_start_[i]; k < adj_start_[i + 1]; k++)
-    if (adj_[k] != skip_pair) predict_pair(adj_[k], t);
-  for (int p : extra_[i])
-    if (p != skip_pair) predict_pair(p, t);
-  predict_sources(i, t);
-}
-
-void EventEngine::check_budget(int i, double t, StepStats &st)
-{
-  const double *xi = &x[3 * i], *x0 = &x0_[3 * i];
-  const double d[3] = {xi[0] - x0[0], xi[1] - x0[1], xi[2] - x0[2]};
-  const double need = std::sqrt(dot3(d, d)) + std::sqrt(dot3(&v[3 * i], &v[3 * i])) * (T_ - t);
-  if (need <= budget_[i]) return;
-  st.expansions++;
-  const double bnew = params_.budget_margin * need;
-  budget_[i] = bnew;
-  if (bnew > bmax_) {
-    bmax_ = bnew;
-    activate_sources(t);
-  }
-  const double ri = radius[i];
-  grid_.query(x0, ri + rmax_ + bnew + bmax_, [&](int j, const double *off) {
-    if (j == i) return;
-    const double s = ri + radius[j] + bnew + budget_[j];
-    double dd[3] = {x0_[3 * j] + off[0] - x0[0], x0_[3 * j + 1] + off[1] - x0[1],
-                    x0_[3 * j + 2] + off[2] - x0[2]};
-    if (dot3(dd, dd) >= s * s) return;
-    auto same = [&](int q) {
-      const Pair &pq = pairs_[q];
-      if (pq.i == i && pq.j == j)
-        return pq.off[0] == off[0] && pq.off[1] == off[1] && pq.off[2] == off[2];
-      if (pq.i == j && pq.j == i)
-        return pq.off[0] == -off[0] && pq.off[1] == -off[1] && pq.off[2] == -off[2];
-      return false;
-    };
-    for (int k = adj_start_[i]; k < adj_start_[i + 1]; k++)
-      if (same(adj_[k])) return;
-    for (int q : extra_[i])
-      if (same(q)) return;
-    const int p = static_cast<int>(pairs_.size());
-    pairs_.push_back({i, j, {off[0], off[1], off[2]}});
-    if (extra_[i].empty()) extra_touched_.push_back(i);
-    if (extra_[j].empty()) extra_touched_.push_back(j);
-    extra_[i].push_back(p);
-    extra_[j].push_back(p);
-  });
-}
-
-void EventEngine::collide(const Event &e, double t0, StepStats &st)
-{
-  const Pair &pr = pairs_[e.a];
-  const int i = pr.i, j = pr.j;
+  const int i = e.a, j = e.b;
   const double t = e.t;
   advance(i, t);
   advance(j, t);
-  double *xi = &x[3 * i], *xj = &x[3 * j];
-  double dx[3] = {xj[0] + pr.off[0] - xi[0], xj[1] + pr.off[1] - xi[1], xj[2] + pr.off[2] - xi[2]};
+  double off[3];
+  offset(e.which, off);
+  double *xi = &xs_[3 * i], *xj = &xs_[3 * j];
+  const double dx[3] = {xj[0] + off[0] - xi[0], xj[1] + off[1] - xi[1], xj[2] + off[2] - xi[2]};
   const double dist = std::sqrt(dot3(dx, dx));
   const double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
-  double *vi = &v[3 * i], *vj = &v[3 * j];
+  double *vi = &vs_[3 * i], *vj = &vs_[3 * j];
   const double un = (vi[0] - vj[0]) * nrm[0] + (vi[1] - vj[1]) * nrm[1] + (vi[2] - vj[2]) * nrm[2];
 
   const int ti = type[i], tj = type[j];
   double en = coeffs_ ? coeffs_->e_n(ti, tj) : 1.0;
   double et = (coeffs_ && params_.spin) ? coeffs_->e_t(ti, tj) : 1.0;
-  const double tabs = t0 + t;
+  const double tabs = epoch_ + t;
   if (events[i] >= params_.max_events_particle || events[j] >= params_.max_events_particle) {
     en = et = 1.0;
     st.cap_hits++;
@@ -294,47 +252,171 @@ void EventEngine::collide(const Event &e, double t0, StepStats &st)
     st.virial[4] -= dx[0] * J[2];
     st.virial[5] -= dx[1] * J[2];
   }
-  check_budget(i, t, st);
-  check_budget(j, t, st);
-  predict_sphere(i, t, e.a);
-  predict_sphere(j, t, e.a);
+  // the pair itself separates: it cannot meet again before one of them has another event
+  predict_shell(i, t);
+  predict_shell(j, t);
+  predict_links(i, t, j, e.which);
+  predict_links(j, t, i, negate_image(e.which));
+  predict_sources(i, t);
+  predict_sources(j, t);
 }
 
-void EventEngine::collide_source(const Event &e, double t0, StepStats &st)
+void EventEngine::collide_source(const Event &e, StepStats &st)
 {
   const int i = e.a;
   const double t = e.t;
-  advance(i, t);
   if (e.which == EventSource::RECHECK) {
+    // the source found nothing up to here: it looks further, nothing else changes
     st.rechecks++;
-    count_[i]++;
-    predict_sphere(i, t, -1);
+    predict_source(i, e.src, t);
     return;
   }
-  double xl[3], vl[3];
-  lab_state(i, t, xl, vl);
+  advance(i, t);
   SourceContact c;
   c.vmin = params_.vmin;
   c.spin = params_.spin;
   c.capped = events[i] >= params_.max_events_particle;
-  c.tc_recent = params_.tc > 0.0 && t0 + t - last_collision[i] < params_.tc;
-  const SourceResult res =
-      sources_[e.src]->resolve(i, t, e.which, xl, vl, &w[3 * i], mass[i], radius[i], c);
+  c.tc_recent = params_.tc > 0.0 && epoch_ + t - last_collision[i] < params_.tc;
+  const SourceResult res = sources_[e.src]->resolve(i, t, static_cast<int>(e.which), &xs_[3 * i],
+                                                    &vs_[3 * i], &w[3 * i], mass[i], radius[i], c);
   st.dissipated += res.dissipated;
   if (res.guard == 1) st.vmin_hits++;
   if (res.guard == 2) st.tc_hits++;
   if (res.guard == 3) st.cap_hits++;
-  last_collision[i] = t0 + t;
-  const double g[3] = {g_ ? g_[0] : 0.0, g_ ? g_[1] : 0.0, g_ ? g_[2] : 0.0};
-  for (int d = 0; d < 3; d++) v[3 * i + d] = vl[d] - g[d] * t;
+  last_collision[i] = epoch_ + t;
   st.source_events++;
   count_[i]++;
   if (++events[i] > st.max_events) {
     st.max_events = events[i];
     st.max_events_index = i;
   }
-  check_budget(i, t, st);
-  predict_sphere(i, t, -1);
+  predict_shell(i, t);
+  predict_links(i, t, -1, 0);
+  predict_sources(i, t);
+}
+
+/* ----------------------------------------------------------------------
+   steps
+------------------------------------------------------------------------- */
+
+bool EventEngine::need_fresh(double T, const double *g, double t0) const
+{
+  if (fresh_ || xs_.size() != 3 * static_cast<size_t>(n)) return true;
+  for (int d = 0; d < 3; d++) {
+    if ((g ? g[d] : 0.0) != g_[d]) return true;
+    if (periodic_[d] && (lo_[d] != boxlo_[d] || hi_[d] != boxhi_[d])) return true;
+    if (periodic_[d] != (len_[d] != 0.0)) return true;
+  }
+  // the step must continue the last one
+  if (std::fabs(t0 - (epoch_ + tend_)) > 1e-9 * T + 1e-14 * std::fabs(t0)) return true;
+  for (int i = 0; i < n; i++)
+    if (radius[i] != rprev_[i] || mass[i] != mprev_[i] || type[i] != tprev_[i] ||
+        mask[i] != maskprev_[i])
+      return true;
+  return false;
+}
+
+void EventEngine::start_fresh(double T, const double *g, double t0)
+{
+  epoch_ = t0;
+  tend_ = 0.0;
+  for (int d = 0; d < 3; d++) {
+    g_[d] = g ? g[d] : 0.0;
+    boxlo_[d] = lo_[d];
+    boxhi_[d] = hi_[d];
+    len_[d] = periodic_[d] ? hi_[d] - lo_[d] : 0.0;
+  }
+  gabs_ = std::sqrt(dot3(g_, g_));
+  xs_ = x;
+  vs_ = v;
+  tloc_.assign(n, 0.0);
+  texit_.assign(n, 0.0);
+  count_.assign(n, 0);
+  rprev_ = radius;
+  mprev_ = mass;
+  tprev_ = type;
+  maskprev_ = mask;
+  isdirty_.assign(n, 0);
+
+  rmax_ = 0.0;
+  double rsum = 0.0;
+  for (int i = 0; i < n; i++) {
+    rmax_ = std::max(rmax_, radius[i]);
+    rsum += radius[i];
+  }
+  delta_ = params_.shell * (n ? rsum / n : 0.0);
+  if (!(delta_ > 0.0)) delta_ = 1.0;    // point particles never collide: any shell will do
+
+  // the grid covers the box (periodic dimensions) or the box and the spheres (others)
+  double glo[3], ghi[3];
+  for (int d = 0; d < 3; d++) {
+    glo[d] = lo_[d];
+    ghi[d] = hi_[d];
+    if (!periodic_[d])
+      for (int i = 0; i < n; i++) {
+        glo[d] = std::min(glo[d], xs_[3 * i + d]);
+        ghi[d] = std::max(ghi[d], xs_[3 * i + d]);
+      }
+  }
+  grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), n);
+  c_ = xs_;
+  if (nb_.size() < static_cast<size_t>(n)) nb_.resize(n);
+  for (int i = 0; i < n; i++) nb_[i].clear();
+  for (int i = 0; i < n; i++) {
+    grid_.insert(i, &c_[3 * i]);
+    link(i);    // links i with the spheres filed before it
+  }
+
+  heap_.clear();
+  for (int i = 0; i < n; i++) predict_shell(i, 0.0);
+  for (int i = 0; i < n; i++)
+    for (const Neighbour &e : nb_[i])
+      if (e.j > i) predict_pair(i, e.j, e.img, 0.0);
+  const double zero[3] = {0.0, 0.0, 0.0};
+  for (EventSource *s : sources_) s->begin_drift(t0, T, g ? g : zero);
+  for (int i = 0; i < n; i++) predict_sources(i, 0.0);
+  fresh_ = false;
+}
+
+// Spheres that something outside the engine changed since the last step are taken as they are
+// now (time t) and predicted again; spheres that were moved get new shells.
+void EventEngine::rebase(double t, StepStats &st)
+{
+  dirty_.clear();
+  for (int i = 0; i < n; i++) {
+    const double *xi = &x[3 * i], *vi = &v[3 * i], *xo = &xout_[3 * i], *vo = &vout_[3 * i];
+    const bool moved = xi[0] != xo[0] || xi[1] != xo[1] || xi[2] != xo[2];
+    if (!moved && vi[0] == vo[0] && vi[1] == vo[1] && vi[2] == vo[2]) continue;
+    dirty_.push_back(i);
+    isdirty_[i] = 1;
+    for (int d = 0; d < 3; d++) {
+      xs_[3 * i + d] = xi[d];
+      vs_[3 * i + d] = vi[d];
+    }
+    tloc_[i] = t;
+    count_[i]++;
+    if (moved) rebuild(i, st);
+  }
+  st.rebased += static_cast<int64_t>(dirty_.size());
+  for (int i : dirty_) predict_shell(i, t);
+  for (int i : dirty_) {
+    for (const Neighbour &e : nb_[i])
+      if (!isdirty_[e.j] || e.j > i) predict_pair(i, e.j, e.img, t);
+    predict_sources(i, t);
+  }
+  for (int i : dirty_) isdirty_[i] = 0;
+}
+
+void EventEngine::compact_heap()
+{
+  size_t m = 0;
+  for (const Event &e : heap_) {
+    bool ok = e.ca == count_[e.a];
+    if (ok && e.src == PAIR) ok = e.cb == count_[e.b];
+    if (ok) heap_[m++] = e;
+  }
+  heap_.resize(m);
+  std::make_heap(heap_.begin(), heap_.end(), std::greater<Event>());
 }
 
 StepStats EventEngine::step(double T, const double *g, double t0)
@@ -342,108 +424,51 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   StepStats st;
   events.assign(n, 0);
   for (EventSource *s : sources_) s->begin_step(t0, T);
-  if (n == 0) return st;
-  // Long drifts are split into sub-drifts over which the rms sphere travels about a quarter of
-  // a mean diameter: the candidate lists then stay short whatever the time step. The result is
-  // the same exact event sequence (nothing but the candidate search restarts in between).
-  double v2sum = 0.0, rsum = 0.0;
-  for (int i = 0; i < n; i++) {
-    v2sum += dot3(&v[3 * i], &v[3 * i]);
-    rsum += radius[i];
+  if (n == 0) {
+    fresh_ = true;
+    return st;
   }
-  const double travel = std::sqrt(v2sum / n) * T;
-  const double target = params_.subdrift_travel * (rsum / n);
-  int nsub = 1;
-  if (target > 0.0 && travel > target)
-    nsub = static_cast<int>(std::min(std::ceil(travel / target), 1e4));
-  const double h = T / nsub;
-  for (int k = 0; k < nsub && !st.aborted; k++) {
-    // a sub-drift of length h starting at time offset k h of the step
-    substep(h, g, t0 + k * h, st);
-  }
-  return st;
-}
-
-void EventEngine::substep(double T, const double *g, double t0, StepStats &st)
-{
   T_ = T;
-  g_ = g;
-  xin_ = x;    // reuses the buffer
-  wrap_positions();
-  x = x0_;
-  tloc_.assign(n, 0.0);
-  count_.assign(n, 0);
-  budget_.resize(n);
-  if (extra_.size() < static_cast<size_t>(n)) extra_.resize(n);
-
-  rmax_ = 0.0;
-  double v2sum = 0.0;
-  for (int i = 0; i < n; i++) {
-    rmax_ = std::max(rmax_, radius[i]);
-    v2sum += dot3(&v[3 * i], &v[3 * i]);
-  }
-  const double vfloor = n ? std::sqrt(v2sum / n) : 0.0;
-  bmax_ = 0.0;
-  for (int i = 0; i < n; i++) {
-    const double vi = std::sqrt(dot3(&v[3 * i], &v[3 * i]));
-    budget_[i] = params_.budget_margin * std::max(vi, vfloor) * T;
-    bmax_ = std::max(bmax_, budget_[i]);
-  }
-  build_pairs();
-
-  heap_.clear();
-  for (int p = 0; p < static_cast<int>(pairs_.size()); p++) predict_pair(p, 0.0);
-  if (!sources_.empty()) {
-    // sources that no sphere can reach in this drift are skipped for every sphere
-    for (int d = 0; d < 3; d++) {
-      bblo_[d] = 1e300;
-      bbhi_[d] = -1e300;
-    }
-    for (int i = 0; i < n; i++)
-      for (int d = 0; d < 3; d++) {
-        bblo_[d] = std::min(bblo_[d], x0_[3 * i + d]);
-        bbhi_[d] = std::max(bbhi_[d], x0_[3 * i + d]);
-      }
-    const double zero[3] = {0.0, 0.0, 0.0};
-    const double reach = rmax_ + bmax_ + 0.5 * std::sqrt(g ? dot3(g, g) : 0.0) * T * T;
-    active_.assign(sources_.size(), 0);
-    for (size_t s = 0; s < sources_.size(); s++) {
-      sources_[s]->begin_drift(t0, T, g ? g : zero);
-      active_[s] = sources_[s]->reachable(bblo_, bbhi_, reach) ? 1 : 0;
-    }
-    for (int i = 0; i < n; i++) predict_sources(i, 0.0);
-  }
+  if (need_fresh(T, g, t0)) {
+    start_fresh(T, g, t0);
+    st.reinit = true;
+  } else
+    rebase(tend_, st);
+  const double tend = t0 + T - epoch_;
 
   const double limit = params_.max_events_factor * (n + 100.0);
-  while (!heap_.empty()) {
+  int64_t handled = 0;
+  while (!heap_.empty() && heap_.front().t < tend) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<Event>());
     const Event e = heap_.back();
     heap_.pop_back();
-    if (e.src < 0) {
-      const Pair &pr = pairs_[e.a];
-      if (e.ci != count_[pr.i] || e.cj != count_[pr.j]) continue;
-      collide(e, t0, st);
-    } else {
-      if (e.ci != count_[e.a]) continue;
-      collide_source(e, t0, st);
-    }
-    if (st.collisions + st.source_events + st.rechecks > limit) {
+    if (e.ca != count_[e.a]) continue;
+    if (e.src == PAIR) {
+      if (e.cb != count_[e.b]) continue;
+      collide(e, st);
+    } else if (e.src == SHELL) {
+      advance(e.a, e.t);
+      count_[e.a]++;
+      rebuild(e.a, st);
+      predict_shell(e.a, e.t);
+      predict_links(e.a, e.t, -1, 0);
+      predict_sources(e.a, e.t);
+    } else
+      collide_source(e, st);
+    if (++handled > limit) {
       st.aborted = true;
+      fresh_ = true;
       break;
     }
   }
+  if (heap_.size() > 64 * static_cast<size_t>(n) + 4096) compact_heap();
 
-  const double gz[3] = {g ? g[0] : 0.0, g ? g[1] : 0.0, g ? g[2] : 0.0};
-  const double hT2 = 0.5 * T * T;
-  for (int i = 0; i < n; i++) {
-    advance(i, T);
-    for (int d = 0; d < 3; d++) {
-      x[3 * i + d] = xin_[3 * i + d] + (x[3 * i + d] + gz[d] * hT2 - x0_[3 * i + d]);
-      v[3 * i + d] += gz[d] * T;
-    }
-  }
-  for (int i : extra_touched_) extra_[i].clear();
-  extra_touched_.clear();
+  // hand the spheres back at the end of the step (their own states stay where they are)
+  for (int i = 0; i < n; i++) state_at(i, tend, &x[3 * i], &v[3 * i]);
+  xout_ = x;
+  vout_ = v;
+  tend_ = tend;
+  return st;
 }
 
 std::vector<EventEngine::Penetration> EventEngine::find_penetrations(double tol, double t,
@@ -461,32 +486,28 @@ std::vector<EventEngine::Penetration> EventEngine::find_penetrations(double tol,
 std::vector<EventEngine::Overlap> EventEngine::find_overlaps(double tol, int maxreport) const
 {
   std::vector<Overlap> out;
-  EventEngine copy;
-  copy.n = n;
-  copy.x = x;
-  copy.set_box(lo_, hi_, periodic_);
-  copy.wrap_positions();
-  double glo[3], ghi[3], rmax = 0.0;
+  double glo[3], ghi[3], len[3], rmax = 0.0;
   for (int i = 0; i < n; i++) rmax = std::max(rmax, radius[i]);
   for (int d = 0; d < 3; d++) {
-    glo[d] = periodic_[d] ? lo_[d] : 1e300;
-    ghi[d] = periodic_[d] ? hi_[d] : -1e300;
+    glo[d] = lo_[d];
+    ghi[d] = hi_[d];
+    len[d] = periodic_[d] ? hi_[d] - lo_[d] : 0.0;
     if (!periodic_[d])
       for (int i = 0; i < n; i++) {
-        glo[d] = std::min(glo[d], copy.x0_[3 * i + d]);
-        ghi[d] = std::max(ghi[d], copy.x0_[3 * i + d]);
+        glo[d] = std::min(glo[d], x[3 * i + d]);
+        ghi[d] = std::max(ghi[d], x[3 * i + d]);
       }
-    if (n == 0) glo[d] = ghi[d] = 0.0;
   }
-  CellGrid grid;
-  grid.build(glo, ghi, periodic_, 2.0 * rmax, copy.x0_.data(), n);
+  ShellGrid grid;
+  grid.build(glo, ghi, periodic_, 2.0 * rmax, n);
+  for (int i = 0; i < n; i++) grid.insert(i, &x[3 * i]);
   for (int i = 0; i < n && static_cast<int>(out.size()) < maxreport; i++) {
-    const double *xi = &copy.x0_[3 * i];
-    grid.query(xi, radius[i] + rmax, [&](int j, const double *off) {
+    const double *xi = &x[3 * i];
+    grid.query(xi, radius[i] + rmax, [&](int j, const int *k) {
       if (j <= i || static_cast<int>(out.size()) >= maxreport) return;
       const double s = radius[i] + radius[j];
-      double d[3] = {copy.x0_[3 * j] + off[0] - xi[0], copy.x0_[3 * j + 1] + off[1] - xi[1],
-                     copy.x0_[3 * j + 2] + off[2] - xi[2]};
+      double d[3];
+      for (int q = 0; q < 3; q++) d[q] = x[3 * j + q] + k[q] * len[q] - xi[q];
       const double depth = s - std::sqrt(dot3(d, d));
       if (depth > tol * s) out.push_back({i, j, depth});
     });

@@ -3,28 +3,36 @@
    Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
 ------------------------------------------------------------------------- */
 
-// The hard-sphere event loop of one drift (LAMMPS-free).
+// The hard-sphere event loop (LAMMPS-free).
 //
-// Within a drift of length T every sphere moves ballistically under one uniform acceleration g
-// (g = 0 for straight lines). Relative motion of two spheres is then a straight line, so the
-// loop works in the free-fall frame x' = x - g t^2 / 2, v' = v - g t, where all pair contacts
-// are roots of a quadratic, and maps back at the end. Collisions are processed in time order
-// from a binary heap with lazy invalidation: each sphere keeps its own local time and an event
-// counter, and an event whose spheres have changed since it was predicted is dropped. After a
-// collision only the two spheres involved are advanced and re-predicted.
+// The engine is a persistent event-driven simulation; LAMMPS time steps are only the times at
+// which it hands the spheres back. Between events every sphere moves ballistically under one
+// uniform acceleration g (g = 0 for straight lines), x + v h + g h^2 / 2, so the relative
+// motion of two spheres is a straight line and every pair contact is the root of a quadratic.
+// Each sphere keeps its own local time (it is advanced only when it takes part in an event)
+// and an event counter; events sit in a binary heap and one whose spheres changed since it was
+// predicted is dropped (lazy invalidation). After an event only the spheres involved are
+// predicted again.
 //
-// Candidate pairs: each sphere gets a travel budget b_i (how far it may move from its start
-// position during the drift); a pair is a candidate when its start distance is below
-// R_i + R_j + b_i + b_j. When a collision makes a sphere able to leave its budget, the budget
-// grows and new candidates are searched at once, so no contact can be missed.
+// Candidate pairs come from neighbour shells (as in Smallenburg's EDMD code): each sphere has
+// a shell centre c_i, where it was when its list was built, and must stay within delta of it;
+// its neighbours are the spheres j with |c_i - c_j| < R_i + R_j + 2 delta, so no other sphere
+// can touch it while both stay in their shells. A sphere's exit from its shell is an event
+// (predicted conservatively, |d| + |v| h + |g| h^2 / 2 = delta) at which only that sphere's list
+// is rebuilt. Predictions are kept across time steps: a step costs nothing per sphere unless
+// something outside the engine changed it (a force kicked it, LAMMPS wrapped it through a
+// periodic boundary, a user command moved it); such spheres are found by comparing what the
+// caller passes in with what the engine handed out, and are rebased and predicted again. A
+// change of the sphere set, box, acceleration, sources or parameters (and invalidate()) starts
+// everything afresh.
 //
-// External event sources (walls) plug in through EventSource: each can predict the next contact
-// of a sphere with it within the drift and resolve it; these events share the same heap.
+// External event sources (walls) plug in through EventSource: each predicts the next contact
+// of a sphere with it up to a horizon and resolves it; these events share the same heap.
 
 #ifndef HS_EVENT_ENGINE_H
 #define HS_EVENT_ENGINE_H
 
-#include "hs_cell_grid.h"
+#include "hs_shell_grid.h"
 
 #include <cstdint>
 #include <vector>
@@ -49,11 +57,11 @@ struct CoeffTable {
 struct EngineParams {
   double vmin = 0.0;                 // normal speeds below this collide elastically
   double tc = 0.0;                   // TC model: elastic if either sphere collided < tc ago
-  int max_events_particle = 1000;    // per sphere per drift; beyond it, collisions are elastic
-  double max_events_factor = 1e4;    // hard limit on events per drift: factor * (n + 100)
+  int max_events_particle = 1000;    // per sphere per step; beyond it, collisions are elastic
+  double max_events_factor = 1e4;    // hard limit on events per step: factor * (n + 100)
   bool spin = true;                  // apply tangential impulses and update spins
-  double budget_margin = 1.2;        // initial budget = margin * max(|v_i|, v_floor) * T
-  double subdrift_travel = 0.5;      // split drifts so the rms sphere moves this many mean radii
+  double shell = 0.3;                // neighbour-shell margin delta, in mean radii
+  double source_horizon = 8.0;       // sources predict this many steps ahead at most
 };
 
 struct StepStats {
@@ -63,7 +71,9 @@ struct StepStats {
   int64_t vmin_hits = 0;                    // collisions made elastic by vmin
   int64_t tc_hits = 0;                      // collisions made elastic by the TC model
   int64_t cap_hits = 0;                     // collisions made elastic by the per-sphere cap
-  int64_t expansions = 0;                   // budget expansions
+  int64_t expansions = 0;                   // neighbour-shell rebuilds
+  int64_t rebased = 0;                      // spheres changed from outside the engine
+  bool reinit = false;                      // predictions started afresh this step
   int max_events = 0;                       // most events of one sphere in this drift
   int max_events_index = -1;                // which sphere
   bool aborted = false;                     // hard limit reached: state is not valid
@@ -86,8 +96,8 @@ struct SourceResult {
 };
 
 // A source of external events (e.g. a wall). Times passed to predict and resolve are relative
-// to the start of the current drift (sub-drift); begin_drift gives its absolute start time.
-// Positions and velocities are real-frame (lab) values at that time.
+// to the engine's epoch, which begin_drift gives (absolute time); the engine calls it whenever
+// it starts its predictions afresh. Positions and velocities are lab values at that time.
 class EventSource {
  public:
   static constexpr int RECHECK = -1;    // 'which' of an event that only re-predicts the sphere
@@ -95,11 +105,11 @@ class EventSource {
   virtual ~EventSource() = default;
   // Once per step (before its drifts), with the absolute start time and the step length.
   virtual void begin_step(double /*t0*/, double /*dt*/) {}
-  // Before each drift: absolute start time t0, length T, drift acceleration g (never null).
+  // When predictions start afresh: the absolute time t0 of the epoch (time 0 of predict and
+  // resolve), the step length T and the drift acceleration g (never null).
   virtual void begin_drift(double /*t0*/, double /*T*/, const double * /*g*/) {}
-  // Whether any sphere whose start position lies in [lo, hi] and which moves at most 'reach'
-  // (its radius included) during the drift can touch this source. An unreachable source costs
-  // nothing per sphere. Called after begin_drift, again when a budget grows.
+  // Whether any sphere whose position lies in [lo, hi] and which moves at most 'reach' (its
+  // radius included) can touch this source (for callers that cull sources).
   virtual bool reachable(const double * /*lo*/, const double * /*hi*/, double /*reach*/)
   {
     return true;
@@ -123,30 +133,47 @@ class EventSource {
 
 class EventEngine {
  public:
-  // Sphere state, filled by the caller before step() and read back after it.
+  // Sphere state, filled by the caller before step() and read back after it. Between steps the
+  // caller passes back what step() returned, changed only where something else acted.
   int n = 0;
-  std::vector<double> x, v, w;           // 3n each; x wrapped into the box by step()
+  std::vector<double> x, v, w;           // 3n each (x is not wrapped into the box)
   std::vector<double> radius, mass;      // n
   std::vector<int> type;                 // n, 1..ntypes
   std::vector<double> last_collision;    // n, absolute time of the last collision (TC model)
   std::vector<char> owned;               // n, collisions of owned spheres tally the virial
-  std::vector<int> events;               // n, events of each sphere in the last drift
+  std::vector<int> events;               // n, events of each sphere in the last step
   std::vector<int> mask;                 // n, group bits (read by event sources)
 
   void resize(int nnew);
   void set_box(const double *lo, const double *hi, const bool *periodic);
-  void set_coeffs(const CoeffTable *c) { coeffs_ = c; }
-  void set_params(const EngineParams &p) { params_ = p; }
+  void set_coeffs(const CoeffTable *c)
+  {
+    coeffs_ = c;
+    fresh_ = true;
+  }
+  void set_params(const EngineParams &p)
+  {
+    params_ = p;
+    fresh_ = true;
+  }
   const EngineParams &params() const { return params_; }
-  void add_source(EventSource *s) { sources_.push_back(s); }
+  void add_source(EventSource *s)
+  {
+    sources_.push_back(s);
+    fresh_ = true;
+  }
   void remove_source(EventSource *s)
   {
     for (size_t k = 0; k < sources_.size(); k++)
       if (sources_[k] == s) sources_.erase(sources_.begin() + k--);
+    fresh_ = true;
   }
+  // Start all predictions afresh at the next step (the sphere set or order changed, a run
+  // starts, anything the engine cannot see changed).
+  void invalidate() { fresh_ = true; }
 
-  // Advance all spheres by T under acceleration g (may be null); t0 is the absolute time at
-  // the start (for the TC model). Returns the statistics of this drift.
+  // Advance all spheres from absolute time t0 to t0 + T under acceleration g (may be null).
+  // Returns the statistics of this step.
   StepStats step(double T, const double *g, double t0);
 
   // Pairs (i, j, image offset) overlapping by more than tol * (R_i + R_j); for input checks.
@@ -162,59 +189,88 @@ class EventEngine {
   };
   std::vector<Penetration> find_penetrations(double tol, double t, int maxreport) const;
   int nsources() const { return static_cast<int>(sources_.size()); }
+  // mean number of neighbours per sphere in the shells (diagnostics)
+  double mean_neighbours() const;
 
  private:
-  struct Pair {
-    int i, j;
-    double off[3];    // image offset added to x_j
+  enum { PAIR = -1, SHELL = -2 };
+  struct Neighbour {
+    int j;
+    int64_t img;    // packed image vector of j relative to the owner of the list
   };
   struct Event {
     double t;
-    int a;        // pair index, or sphere index for a source event
-    int src;      // -1 for a pair, else source index
-    int which;    // sub-surface for a source event
-    uint32_t ci, cj;
+    int a, b;       // spheres (b: pair partner, else 0)
+    int src;        // PAIR, SHELL, or a source index
+    uint32_t ca, cb;
+    int64_t which;    // pair: packed image of b; source: sub-surface or RECHECK
     bool operator>(const Event &o) const
     {
       if (t != o.t) return t > o.t;
       if (src != o.src) return src > o.src;
-      return a > o.a;
+      if (a != o.a) return a > o.a;
+      return b > o.b;
     }
   };
+  // image vectors (periodic box lengths, at most 2^20 in magnitude) packed in 21 bits each
+  static constexpr int64_t PIMG_BIAS = 1 << 20, PIMG_MASK = (1 << 21) - 1;
+  static int64_t pack_image(const int *k)
+  {
+    return (k[0] + PIMG_BIAS) | (k[1] + PIMG_BIAS) << 21 | (k[2] + PIMG_BIAS) << 42;
+  }
+  static void unpack_image(int64_t p, int *k)
+  {
+    k[0] = static_cast<int>((p & PIMG_MASK) - PIMG_BIAS);
+    k[1] = static_cast<int>(((p >> 21) & PIMG_MASK) - PIMG_BIAS);
+    k[2] = static_cast<int>(((p >> 42) & PIMG_MASK) - PIMG_BIAS);
+  }
+  static int64_t negate_image(int64_t p)
+  {
+    int k[3];
+    unpack_image(p, k);
+    for (int &c : k) c = -c;
+    return pack_image(k);
+  }
 
   const CoeffTable *coeffs_ = nullptr;
   EngineParams params_;
   std::vector<EventSource *> sources_;
-  std::vector<char> active_;    // per source: reachable in this drift
-  double bblo_[3], bbhi_[3];    // bounding box of the start positions of this drift
   double lo_[3] = {0, 0, 0}, hi_[3] = {1, 1, 1};
   bool periodic_[3] = {false, false, false};
 
-  // per drift
-  CellGrid grid_;
-  std::vector<double> xin_, x0_, tloc_, budget_;
+  // persistent state (internal times are relative to epoch_)
+  bool fresh_ = true;
+  double epoch_ = 0.0, tend_ = 0.0, T_ = 0.0, delta_ = 0.0, rmax_ = 0.0;
+  double g_[3] = {0, 0, 0}, gabs_ = 0.0;
+  double len_[3] = {0, 0, 0}, boxlo_[3] = {0, 0, 0}, boxhi_[3] = {0, 0, 0};
+  ShellGrid grid_;
+  std::vector<double> xs_, vs_, tloc_, texit_, c_;    // state at local time, shell centres
   std::vector<uint32_t> count_;
-  std::vector<Pair> pairs_;
-  std::vector<int> adj_start_, adj_;       // CSR adjacency (pair indices)
-  std::vector<std::vector<int>> extra_;    // pairs added by budget expansion
-  std::vector<int> extra_touched_;
+  std::vector<std::vector<Neighbour>> nb_;
+  std::vector<double> xout_, vout_;                   // what the last step handed out
+  std::vector<double> rprev_, mprev_;
+  std::vector<int> tprev_, maskprev_;
+  std::vector<int> dirty_;
+  std::vector<char> isdirty_;
   std::vector<Event> heap_;
-  double rmax_ = 0.0, bmax_ = 0.0, T_ = 0.0;
-  const double *g_ = nullptr;
 
-  void substep(double T, const double *g, double t0, StepStats &st);
-  void wrap_positions();
-  void build_pairs();
+  bool need_fresh(double T, const double *g, double t0) const;
+  void start_fresh(double T, const double *g, double t0);
+  void rebase(double t, StepStats &st);
   void push(const Event &e);
-  void predict_pair(int p, double t);
-  void predict_sources(int i, double t);
-  void predict_sphere(int i, double t, int skip_pair);
+  void state_at(int i, double t, double *xl, double *vl) const;
   void advance(int i, double t);
-  void check_budget(int i, double t, StepStats &st);
-  void activate_sources(double t);
-  void collide(const Event &e, double t0, StepStats &st);
-  void collide_source(const Event &e, double t0, StepStats &st);
-  void lab_state(int i, double t, double *xl, double *vl) const;
+  void rebuild(int i, StepStats &st);
+  void link(int i);
+  void offset(int64_t img, double *off) const;
+  void predict_pair(int a, int b, int64_t img, double t);
+  void predict_source(int i, int s, double t);
+  void predict_shell(int i, double t);
+  void predict_links(int i, double t, int skip, int64_t skip_img);
+  void predict_sources(int i, double t);
+  void collide(const Event &e, StepStats &st);
+  void collide_source(const Event &e, StepStats &st);
+  void compact_heap();
 };
 
 }    // namespace HardSphere

@@ -15,6 +15,7 @@
 namespace HardSphere {
 
 static constexpr int MAX_VIOLATIONS = 10;
+static constexpr int MAX_RIM_STEPS = 400;    // steps of the near-axis rim search
 static constexpr int MAX_CROSSINGS = 8;    // invalid roots passed in one search before a recheck
 
 // component of y normal to the unit vector a
@@ -283,14 +284,9 @@ double Wall::search(const WallSurface &s, int b, double a, double end, double t,
         if (D - radius - reach > 0.0) return -1.0;
         const double rmin = r - reach;
         if (rmin <= 0.1 * s.radius) {
-          // near the axis the rim's gap is not smooth (only small holes can be touched from
-          // there): look again half-way; on a vanishing interval the sphere has not moved and
-          // only a closing contact now counts
-          if (L > 1e-9 * T_) {
-            recheck = true;
-            return a + 0.5 * L;
-          }
-          return (f0 <= tol * radius && f1 < 0.0) ? a : -1.0;
+          // near the axis the distance to the rim is not smooth (only small holes can be
+          // touched from there), but it changes no faster than the sphere moves
+          return rim_near_axis(s, a, end, t, x, v, radius, V, recheck);
         }
         const double Y = norm3(y) + V * L;
         M = (V * V + Y * acc + s.radius * (Vp * Vp / rmin + accp)) / radius;
@@ -377,6 +373,28 @@ double Wall::search(const WallSurface &s, int b, double a, double end, double t,
   }
   recheck = true;    // many invalid zeros in a row: look again from here
   return a;
+}
+
+// First contact with a rim in [a, end) for a sphere near its axis, by conservative advancement
+// on the distance itself: the gap D - R shrinks no faster than V, a bound on the sphere's speed
+// relative to the rim over the interval, so a step of gap / V never passes a contact.
+double Wall::rim_near_axis(const WallSurface &s, double a, double end, double t, const double *x,
+                           const double *v, double radius, double V, bool &recheck) const
+{
+  const double tol = this->tol * radius;
+  double tau = a;
+  for (int it = 0; it < MAX_RIM_STEPS; it++) {
+    double y[3], u[3], f, fp;
+    relative(s, tau, t, x, v, y, u);
+    eval(s, 0, y, u, radius, f, fp);
+    const double gap = gap_at(s, y, radius);
+    if (gap <= tol && fp < 0.0) return tau;
+    if (!(V > 0.0)) return -1.0;    // nothing moves
+    tau += std::max(gap, tol) / V;
+    if (tau >= end) return -1.0;
+  }
+  recheck = true;    // no contact before tau: look again from there
+  return tau;
 }
 
 double Wall::contact(const WallSurface &s, double t, double tend, const double *x, const double *v,

@@ -108,6 +108,8 @@ class Wall : public EventSource {
                  double radius, bool &recheck) const;
   double search(const WallSurface &s, int b, double a, double end, double t, const double *x,
                 const double *v, double radius, bool &recheck) const;
+  double rim_near_axis(const WallSurface &s, double a, double end, double t, const double *x,
+                       const double *v, double radius, double V, bool &recheck) const;
   void note_violation(int i, int s, double depth, const double *x);
 };
 
