@@ -48,7 +48,7 @@ static const char cite_hardsphere[] =
 
 FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), drift_mode(BALLISTIC), overlap_mode(OVERLAP_ERROR), vmin(0.0), tc(0.0),
-    maxevents(1000), dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
+    maxevents(1000), shell(0.5), dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
     engine(new HardSphere::EventEngine)
 {
   if (lmp->citeme) lmp->citeme->add(cite_hardsphere);
@@ -89,6 +89,13 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
       maxevents = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (maxevents < 1)
         error->all(FLERR, iarg + 1, "Fix nve/hardsphere maxevents = {} must be >= 1", maxevents);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "shell") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere shell", error);
+      shell = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(shell > 0.0) || shell > 100.0)
+        error->all(FLERR, iarg + 1, "Fix nve/hardsphere shell = {} must be > 0 and <= 100",
+                   shell);
       iarg += 2;
     } else if (strcmp(arg[iarg], "overlap") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere overlap", error);
@@ -176,6 +183,7 @@ void FixNVEHardsphere::init()
   p.tc = tc;
   p.max_events_particle = maxevents;
   p.spin = spin;
+  p.shell = shell;
   engine->set_params(p);
   engine->set_coeffs(&pair->table());
   reset_dt();
@@ -247,12 +255,18 @@ void FixNVEHardsphere::gather()
                  MPI_DOUBLE, world);
   const int n = ntot / NPACK;
 
-  // order by atom ID
-  order.resize(n);
-  for (int k = 0; k < n; k++) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return recvbuf[(size_t) NPACK * a] < recvbuf[(size_t) NPACK * b];
-  });
+  // order by atom ID (the last step's order is usually still right: atoms move between ranks
+  // or in LAMMPS's arrays only on reneighboring steps)
+  bool sorted = (int) order.size() == n && (int) engine_tags.size() == n;
+  for (int s = 0; sorted && s < n; s++)
+    sorted = (tagint) recvbuf[(size_t) NPACK * order[s]] == engine_tags[s];
+  if (!sorted) {
+    order.resize(n);
+    for (int k = 0; k < n; k++) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return recvbuf[(size_t) NPACK * a] < recvbuf[(size_t) NPACK * b];
+    });
+  }
   engine->resize(n);
   if (engine_tags.size() != (size_t) n) {
     engine_tags.assign(n, -1);

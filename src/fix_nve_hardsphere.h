@@ -67,6 +67,7 @@ class FixNVEHardsphere : public Fix {
   double gravity[3], gdrift[3];
   double vmin, tc;
   int maxevents;
+  double shell;    // neighbour-shell margin in mean radii
   static constexpr int REFRESH = 1000;    // steps between fresh starts of the predictions
   double dtv, dtf;
   bool spin;

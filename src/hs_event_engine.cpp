@@ -57,35 +57,83 @@ double EventEngine::mean_neighbours() const
   return sum / n;
 }
 
-void EventEngine::push(const Event &e)
+/* ----------------------------------------------------------------------
+   the event queue: an indexed binary heap of spheres keyed by their next event
+------------------------------------------------------------------------- */
+
+void EventEngine::sift_up(int p)
 {
-  heap_.push_back(e);
-  std::push_heap(heap_.begin(), heap_.end(), std::greater<Event>());
+  const Slot e = heap_[p];
+  while (p > 0) {
+    const int q = (p - 1) / 2;
+    if (!before(e, heap_[q])) break;
+    heap_[p] = heap_[q];
+    hpos_[heap_[p].i] = p;
+    p = q;
+  }
+  heap_[p] = e;
+  hpos_[e.i] = p;
+}
+
+void EventEngine::sift_down(int p)
+{
+  const int m = static_cast<int>(heap_.size());
+  const Slot e = heap_[p];
+  for (;;) {
+    int c = 2 * p + 1;
+    if (c >= m) break;
+    if (c + 1 < m && before(heap_[c + 1], heap_[c])) c++;
+    if (!before(heap_[c], e)) break;
+    heap_[p] = heap_[c];
+    hpos_[heap_[p].i] = p;
+    p = c;
+  }
+  heap_[p] = e;
+  hpos_[e.i] = p;
+}
+
+// The earliest of the sphere's stored predictions becomes its key.
+void EventEngine::update_key(int i)
+{
+  double t = sp_[i].texit;
+  int kind = t < 1e300 ? SHELL : NONE;
+  if (pj_[i] >= 0 && pt_[i] < t) {
+    t = pt_[i];
+    kind = PAIR;
+  }
+  const double *sti = &st_[static_cast<size_t>(i) * ns_];
+  for (int s = 0; s < ns_; s++)
+    if (sti[s] < t) {
+      t = sti[s];
+      kind = s;
+    }
+  const double old = key_[i];
+  key_[i] = t;
+  kind_[i] = kind;
+  const int p = hpos_[i];
+  heap_[p].key = t;
+  if (t < old)
+    sift_up(p);
+  else if (t > old)
+    sift_down(p);
 }
 
 void EventEngine::offset(int64_t img, double *off) const
 {
+  if (img == ZERO_IMAGE) {
+    off[0] = off[1] = off[2] = 0.0;
+    return;
+  }
   int k[3];
   unpack_image(img, k);
   for (int d = 0; d < 3; d++) off[d] = k[d] ? k[d] * len_[d] : 0.0;
 }
 
-// lab position and velocity of sphere i at internal time t
-void EventEngine::state_at(int i, double t, double *xl, double *vl) const
-{
-  const double h = t - tloc_[i];
-  const double hh = 0.5 * h * h;
-  for (int d = 0; d < 3; d++) {
-    xl[d] = xs_[3 * i + d] + vs_[3 * i + d] * h + g_[d] * hh;
-    vl[d] = vs_[3 * i + d] + g_[d] * h;
-  }
-}
-
 void EventEngine::advance(int i, double t)
 {
-  if (t == tloc_[i]) return;
-  state_at(i, t, &xs_[3 * i], &vs_[3 * i]);
-  tloc_[i] = t;
+  if (t == sp_[i].t) return;
+  state_at(i, t, sp_[i].x, sp_[i].v);
+  sp_[i].t = t;
 }
 
 /* ----------------------------------------------------------------------
@@ -123,7 +171,7 @@ void EventEngine::rebuild(int i, StepStats &st)
       }
   }
   nb_[i].clear();
-  for (int d = 0; d < 3; d++) c_[3 * i + d] = xs_[3 * i + d];
+  for (int d = 0; d < 3; d++) c_[3 * i + d] = sp_[i].x[d];
   grid_.insert(i, &c_[3 * i]);
   link(i);
   st.expansions++;
@@ -133,82 +181,112 @@ void EventEngine::rebuild(int i, StepStats &st)
    predictions
 ------------------------------------------------------------------------- */
 
-// Earliest time (conservative) at which sphere i can leave its shell; its state must be at t.
+// Earliest time (conservative) at which sphere i can leave its shell, from its state at t.
 void EventEngine::predict_shell(int i, double t)
 {
-  double d[3];
-  for (int q = 0; q < 3; q++) d[q] = xs_[3 * i + q] - c_[3 * i + q];
+  double xl[3], vl[3], d[3];
+  state_at(i, t, xl, vl);
+  for (int q = 0; q < 3; q++) d[q] = xl[q] - c_[3 * i + q];
   const double rem = delta_ - std::sqrt(dot3(d, d));
-  double tx;
-  if (rem <= 0.0)
-    tx = t;
-  else {
-    const double u = std::sqrt(dot3(&vs_[3 * i], &vs_[3 * i]));
-    const double den = u + std::sqrt(u * u + 2.0 * gabs_ * rem);
-    tx = den > 0.0 ? t + 2.0 * rem / den : 1e300;
+  if (rem <= 0.0) {
+    sp_[i].texit = t;
+    return;
   }
-  texit_[i] = tx;
-  if (tx < 1e300) push({tx, i, 0, SHELL, count_[i], 0, 0});
+  const double u2 = dot3(vl, vl);
+  if (gabs_ == 0.0) {
+    // straight line: exactly when |d + v h| = delta, h = (delta^2 - d^2) / (d.v + sqrt(...))
+    const double dv = dot3(d, vl), c = rem * (2.0 * delta_ - rem);
+    const double den = dv + std::sqrt(dv * dv + u2 * c);
+    sp_[i].texit = den > 0.0 ? t + c / den : 1e300;
+    return;
+  }
+  // under gravity: conservatively, |d| + |v| h + |g| h^2 / 2 = delta
+  const double u = std::sqrt(u2);
+  const double den = u + std::sqrt(u * u + 2.0 * gabs_ * rem);
+  sp_[i].texit = den > 0.0 ? t + 2.0 * rem / den : 1e300;
 }
 
-void EventEngine::predict_pair(int a, int b, int64_t img, double t)
+void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
 {
-  double xa[3], va[3], xb[3], vb[3], off[3];
-  state_at(a, t, xa, va);
-  state_at(b, t, xb, vb);
-  offset(img, off);
-  const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
-  const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
-  const double dt = pair_contact_time(dx, dv, radius[a] + radius[b]);
-  if (dt < 0.0) return;
-  const double tc = t + dt;
-  // a contact after either sphere leaves its shell is predicted again at that exit
-  if (tc >= texit_[a] || tc >= texit_[b]) return;
-  push({tc, a, b, PAIR, count_[a], count_[b], img});
-}
-
-void EventEngine::predict_links(int i, double t, int skip, int64_t skip_img)
-{
-  for (const Neighbour &e : nb_[i])
-    if (e.j != skip || e.img != skip_img) predict_pair(i, e.j, e.img, t);
+  double best = 1e300;
+  int bj = -1;
+  int64_t bimg = 0;
+  double xa[3], va[3];
+  state_at(i, t, xa, va);
+  const double ri = radius[i], ti = sp_[i].texit;
+  for (const Neighbour &e : nb_[i]) {
+    if (e.j == skip && e.img == skip_img) continue;
+    const int j = e.j;
+    double xb[3], vb[3], off[3];
+    state_at(j, t, xb, vb);
+    offset(e.img, off);
+    const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
+    const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
+    // receding pairs (the common case) need no root
+    if (dot3(dx, dv) >= 0.0 && dot3(dx, dx) >= (ri + radius[j]) * (ri + radius[j])) continue;
+    const double dt = pair_contact_time(dx, dv, ri + radius[j]);
+    if (dt < 0.0) continue;
+    double tc = t + dt;
+    if (tc >= ti || tc >= sp_[j].texit) tc = 1e300;
+    if (tc < best || (tc == best && bj >= 0 && j < bj)) {
+      best = tc;
+      bj = j;
+      bimg = e.img;
+    }
+  }
+  pt_[i] = best;
+  pj_[i] = best < 1e300 ? bj : -1;
+  pimg_[i] = bimg;
+  pcount_[i] = bj >= 0 ? count_[bj] : 0;
 }
 
 void EventEngine::predict_source(int i, int s, double t)
 {
-  const double hz = std::min(texit_[i], t + params_.source_horizon * T_);
+  double &ts = st_[static_cast<size_t>(i) * ns_ + s];
+  int &which = swhich_[static_cast<size_t>(i) * ns_ + s];
+  ts = 1e300;
+  const double hz = std::min(sp_[i].texit, t + params_.source_horizon * T_);
   if (!(hz > t)) return;    // the shell exit at t predicts again
   double xl[3], vl[3];
   state_at(i, t, xl, vl);
-  int which = 0;
-  const double tc = sources_[s]->predict(i, t, hz, xl, vl, radius[i], which);
-  if (tc >= t && tc < hz)
-    push({tc, i, 0, s, count_[i], 0, which});
-  else if (hz < texit_[i])
-    push({hz, i, 0, s, count_[i], 0, EventSource::RECHECK});
+  int w = 0;
+  const double tc = sources_[s]->predict(i, t, hz, xl, vl, radius[i], w);
+  if (tc >= t && tc < hz) {
+    ts = tc;
+    which = w;
+  } else if (hz < sp_[i].texit) {
+    ts = hz;
+    which = EventSource::RECHECK;
+  }
 }
 
-void EventEngine::predict_sources(int i, double t)
+// Everything of sphere i from time t on (after a change of its trajectory or shell).
+void EventEngine::predict(int i, double t, int skip, int64_t skip_img)
 {
-  for (int s = 0; s < static_cast<int>(sources_.size()); s++) predict_source(i, s, t);
+  predict_shell(i, t);
+  for (int s = 0; s < ns_; s++) predict_source(i, s, t);
+  predict_pairs(i, t, skip, skip_img);
+  update_key(i);
 }
 
 /* ----------------------------------------------------------------------
    events
 ------------------------------------------------------------------------- */
 
-void EventEngine::collide(const Event &e, StepStats &st)
+void EventEngine::collide(int i, StepStats &st)
 {
-  const int i = e.a, j = e.b;
-  const double t = e.t;
+  const int j = pj_[i];
+  const int64_t img = pimg_[i];
+  const double t = key_[i];
   advance(i, t);
   advance(j, t);
   double off[3];
-  offset(e.which, off);
-  double *xi = &xs_[3 * i], *xj = &xs_[3 * j];
+  offset(img, off);
+  double *xi = sp_[i].x, *xj = sp_[j].x;
   const double dx[3] = {xj[0] + off[0] - xi[0], xj[1] + off[1] - xi[1], xj[2] + off[2] - xi[2]};
   const double dist = std::sqrt(dot3(dx, dx));
   const double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
-  double *vi = &vs_[3 * i], *vj = &vs_[3 * j];
+  double *vi = sp_[i].v, *vj = sp_[j].v;
   const double un = (vi[0] - vj[0]) * nrm[0] + (vi[1] - vj[1]) * nrm[1] + (vi[2] - vj[2]) * nrm[2];
 
   const int ti = type[i], tj = type[j];
@@ -252,23 +330,29 @@ void EventEngine::collide(const Event &e, StepStats &st)
     st.virial[4] -= dx[0] * J[2];
     st.virial[5] -= dx[1] * J[2];
   }
-  // the pair itself separates: it cannot meet again before one of them has another event
+  // the pair itself separates: it cannot meet again before one of them has another event.
+  // Shells first: each pair prediction needs both spheres' exit times.
   predict_shell(i, t);
   predict_shell(j, t);
-  predict_links(i, t, j, e.which);
-  predict_links(j, t, i, negate_image(e.which));
-  predict_sources(i, t);
-  predict_sources(j, t);
+  for (int s = 0; s < ns_; s++) {
+    predict_source(i, s, t);
+    predict_source(j, s, t);
+  }
+  predict_pairs(i, t, j, img);
+  predict_pairs(j, t, i, negate_image(img));
+  update_key(i);
+  update_key(j);
 }
 
-void EventEngine::collide_source(const Event &e, StepStats &st)
+void EventEngine::collide_source(int i, int s, StepStats &st)
 {
-  const int i = e.a;
-  const double t = e.t;
-  if (e.which == EventSource::RECHECK) {
+  const double t = key_[i];
+  const size_t k = static_cast<size_t>(i) * ns_ + s;
+  if (swhich_[k] == EventSource::RECHECK) {
     // the source found nothing up to here: it looks further, nothing else changes
     st.rechecks++;
-    predict_source(i, e.src, t);
+    predict_source(i, s, t);
+    update_key(i);
     return;
   }
   advance(i, t);
@@ -277,8 +361,8 @@ void EventEngine::collide_source(const Event &e, StepStats &st)
   c.spin = params_.spin;
   c.capped = events[i] >= params_.max_events_particle;
   c.tc_recent = params_.tc > 0.0 && epoch_ + t - last_collision[i] < params_.tc;
-  const SourceResult res = sources_[e.src]->resolve(i, t, static_cast<int>(e.which), &xs_[3 * i],
-                                                    &vs_[3 * i], &w[3 * i], mass[i], radius[i], c);
+  const SourceResult res = sources_[s]->resolve(i, t, swhich_[k], sp_[i].x, sp_[i].v,
+                                                &w[3 * i], mass[i], radius[i], c);
   st.dissipated += res.dissipated;
   if (res.guard == 1) st.vmin_hits++;
   if (res.guard == 2) st.tc_hits++;
@@ -290,9 +374,7 @@ void EventEngine::collide_source(const Event &e, StepStats &st)
     st.max_events = events[i];
     st.max_events_index = i;
   }
-  predict_shell(i, t);
-  predict_links(i, t, -1, 0);
-  predict_sources(i, t);
+  predict(i, t);
 }
 
 /* ----------------------------------------------------------------------
@@ -301,7 +383,8 @@ void EventEngine::collide_source(const Event &e, StepStats &st)
 
 bool EventEngine::need_fresh(double T, const double *g, double t0) const
 {
-  if (fresh_ || xs_.size() != 3 * static_cast<size_t>(n)) return true;
+  if (fresh_ || sp_.size() != static_cast<size_t>(n)) return true;
+  if (ns_ != static_cast<int>(sources_.size())) return true;
   for (int d = 0; d < 3; d++) {
     if ((g ? g[d] : 0.0) != g_[d]) return true;
     if (periodic_[d] && (lo_[d] != boxlo_[d] || hi_[d] != boxhi_[d])) return true;
@@ -327,16 +410,53 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
     len_[d] = periodic_[d] ? hi_[d] - lo_[d] : 0.0;
   }
   gabs_ = std::sqrt(dot3(g_, g_));
-  xs_ = x;
-  vs_ = v;
-  tloc_.assign(n, 0.0);
-  texit_.assign(n, 0.0);
+  ns_ = static_cast<int>(sources_.size());
+  // the engine's own positions lie in the periodic box, wrapped as LAMMPS wraps atoms (so that
+  // a run started from a restart file, whose atoms LAMMPS has wrapped, starts from the same
+  // state); shift_ holds the image each sphere is handed out in
+  sp_.resize(n);
+  shift_.assign(3 * static_cast<size_t>(n), 0);
+  for (int i = 0; i < n; i++) {
+    for (int d = 0; d < 3; d++) {
+      double c = x[3 * i + d];
+      if (len_[d] > 0.0) {
+        int &k = shift_[3 * i + d];
+        if (c < lo_[d]) {
+          c += len_[d];
+          k = -1;
+        }
+        if (c >= hi_[d]) {
+          c -= len_[d];
+          c = std::max(c, lo_[d]);
+          k = 1;
+        }
+      }
+      sp_[i].x[d] = c;
+      sp_[i].v[d] = v[3 * i + d];
+    }
+    sp_[i].t = 0.0;
+    sp_[i].texit = 1e300;
+  }
   count_.assign(n, 0);
   rprev_ = radius;
   mprev_ = mass;
   tprev_ = type;
   maskprev_ = mask;
   isdirty_.assign(n, 0);
+  pt_.assign(n, 1e300);
+  pj_.assign(n, -1);
+  pimg_.assign(n, 0);
+  pcount_.assign(n, 0);
+  st_.assign(static_cast<size_t>(n) * ns_, 1e300);
+  swhich_.assign(static_cast<size_t>(n) * ns_, 0);
+  key_.assign(n, 1e300);
+  kind_.assign(n, NONE);
+  heap_.resize(n);
+  hpos_.resize(n);
+  for (int i = 0; i < n; i++) {
+    heap_[i] = {1e300, i};    // all keys equal: a valid heap
+    hpos_[i] = i;
+  }
 
   rmax_ = 0.0;
   double rsum = 0.0;
@@ -354,12 +474,14 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
     ghi[d] = hi_[d];
     if (!periodic_[d])
       for (int i = 0; i < n; i++) {
-        glo[d] = std::min(glo[d], xs_[3 * i + d]);
-        ghi[d] = std::max(ghi[d], xs_[3 * i + d]);
+        glo[d] = std::min(glo[d], sp_[i].x[d]);
+        ghi[d] = std::max(ghi[d], sp_[i].x[d]);
       }
   }
   grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), n);
-  c_ = xs_;
+  c_.resize(3 * static_cast<size_t>(n));
+  for (int i = 0; i < n; i++)
+    for (int d = 0; d < 3; d++) c_[3 * i + d] = sp_[i].x[d];
   if (nb_.size() < static_cast<size_t>(n)) nb_.resize(n);
   for (int i = 0; i < n; i++) nb_[i].clear();
   for (int i = 0; i < n; i++) {
@@ -367,14 +489,14 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
     link(i);    // links i with the spheres filed before it
   }
 
-  heap_.clear();
-  for (int i = 0; i < n; i++) predict_shell(i, 0.0);
-  for (int i = 0; i < n; i++)
-    for (const Neighbour &e : nb_[i])
-      if (e.j > i) predict_pair(i, e.j, e.img, 0.0);
   const double zero[3] = {0.0, 0.0, 0.0};
   for (EventSource *s : sources_) s->begin_drift(t0, T, g ? g : zero);
-  for (int i = 0; i < n; i++) predict_sources(i, 0.0);
+  for (int i = 0; i < n; i++) predict_shell(i, 0.0);
+  for (int i = 0; i < n; i++) {
+    for (int s = 0; s < ns_; s++) predict_source(i, s, 0.0);
+    predict_pairs(i, 0.0, -1, 0);
+    update_key(i);
+  }
   fresh_ = false;
 }
 
@@ -385,38 +507,42 @@ void EventEngine::rebase(double t, StepStats &st)
   dirty_.clear();
   for (int i = 0; i < n; i++) {
     const double *xi = &x[3 * i], *vi = &v[3 * i], *xo = &xout_[3 * i], *vo = &vout_[3 * i];
-    const bool moved = xi[0] != xo[0] || xi[1] != xo[1] || xi[2] != xo[2];
+    bool moved = false;
+    for (int d = 0; d < 3; d++) {
+      if (xi[d] == xo[d]) continue;
+      if (len_[d] > 0.0) {
+        // wrapped through a periodic boundary: only the image the sphere is handed out in
+        // changes, the engine's own state (and so the dynamics) does not
+        const double k = std::round((xi[d] - xo[d]) / len_[d]);
+        if (k != 0.0 &&
+            std::fabs(xi[d] - xo[d] - k * len_[d]) <= 1e-12 * (std::fabs(xo[d]) + len_[d])) {
+          shift_[3 * i + d] += static_cast<int>(k);
+          continue;
+        }
+      }
+      moved = true;
+    }
     if (!moved && vi[0] == vo[0] && vi[1] == vo[1] && vi[2] == vo[2]) continue;
     dirty_.push_back(i);
-    isdirty_[i] = 1;
-    for (int d = 0; d < 3; d++) {
-      xs_[3 * i + d] = xi[d];
-      vs_[3 * i + d] = vi[d];
-    }
-    tloc_[i] = t;
+    if (moved) {
+      for (int d = 0; d < 3; d++) {
+        sp_[i].x[d] = xi[d];
+        shift_[3 * i + d] = 0;
+      }
+      sp_[i].t = t;
+    } else
+      advance(i, t);
+    for (int d = 0; d < 3; d++) sp_[i].v[d] = vi[d];
     count_[i]++;
     if (moved) rebuild(i, st);
   }
   st.rebased += static_cast<int64_t>(dirty_.size());
   for (int i : dirty_) predict_shell(i, t);
   for (int i : dirty_) {
-    for (const Neighbour &e : nb_[i])
-      if (!isdirty_[e.j] || e.j > i) predict_pair(i, e.j, e.img, t);
-    predict_sources(i, t);
+    for (int s = 0; s < ns_; s++) predict_source(i, s, t);
+    predict_pairs(i, t, -1, 0);
+    update_key(i);
   }
-  for (int i : dirty_) isdirty_[i] = 0;
-}
-
-void EventEngine::compact_heap()
-{
-  size_t m = 0;
-  for (const Event &e : heap_) {
-    bool ok = e.ca == count_[e.a];
-    if (ok && e.src == PAIR) ok = e.cb == count_[e.b];
-    if (ok) heap_[m++] = e;
-  }
-  heap_.resize(m);
-  std::make_heap(heap_.begin(), heap_.end(), std::greater<Event>());
 }
 
 StepStats EventEngine::step(double T, const double *g, double t0)
@@ -438,33 +564,42 @@ StepStats EventEngine::step(double T, const double *g, double t0)
 
   const double limit = params_.max_events_factor * (n + 100.0);
   int64_t handled = 0;
-  while (!heap_.empty() && heap_.front().t < tend) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<Event>());
-    const Event e = heap_.back();
-    heap_.pop_back();
-    if (e.ca != count_[e.a]) continue;
-    if (e.src == PAIR) {
-      if (e.cb != count_[e.b]) continue;
-      collide(e, st);
-    } else if (e.src == SHELL) {
-      advance(e.a, e.t);
-      count_[e.a]++;
-      rebuild(e.a, st);
-      predict_shell(e.a, e.t);
-      predict_links(e.a, e.t, -1, 0);
-      predict_sources(e.a, e.t);
+  while (heap_[0].key < tend) {
+    const int i = heap_[0].i;
+    const double t = key_[i];
+    const int kind = kind_[i];
+    if (kind == PAIR) {
+      if (pcount_[i] == count_[pj_[i]])
+        collide(i, st);
+      else {
+        // the partner changed: this sphere's pairs from now on
+        st.stale++;
+        predict_pairs(i, t, -1, 0);
+        update_key(i);
+      }
+    } else if (kind == SHELL) {
+      advance(i, t);
+      count_[i]++;
+      rebuild(i, st);
+      predict(i, t);
     } else
-      collide_source(e, st);
+      collide_source(i, kind, st);
     if (++handled > limit) {
       st.aborted = true;
       fresh_ = true;
       break;
     }
   }
-  if (heap_.size() > 64 * static_cast<size_t>(n) + 4096) compact_heap();
 
-  // hand the spheres back at the end of the step (their own states stay where they are)
-  for (int i = 0; i < n; i++) state_at(i, tend, &x[3 * i], &v[3 * i]);
+  // hand the spheres back at the end of the step (their own states stay where they are), in
+  // the periodic images the caller keeps them in
+  for (int i = 0; i < n; i++) {
+    double *xi = &x[3 * i];
+    state_at(i, tend, xi, &v[3 * i]);
+    const int *k = &shift_[3 * i];
+    if (k[0] | k[1] | k[2])
+      for (int d = 0; d < 3; d++) xi[d] += k[d] * len_[d];
+  }
   xout_ = x;
   vout_ = v;
   tend_ = tend;

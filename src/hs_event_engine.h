@@ -60,8 +60,8 @@ struct EngineParams {
   int max_events_particle = 1000;    // per sphere per step; beyond it, collisions are elastic
   double max_events_factor = 1e4;    // hard limit on events per step: factor * (n + 100)
   bool spin = true;                  // apply tangential impulses and update spins
-  double shell = 0.3;                // neighbour-shell margin delta, in mean radii
-  double source_horizon = 8.0;       // sources predict this many steps ahead at most
+  double shell = 0.5;                // neighbour-shell margin delta, in mean radii
+  double source_horizon = 2.0;       // sources predict this many steps ahead at most
 };
 
 struct StepStats {
@@ -73,6 +73,7 @@ struct StepStats {
   int64_t cap_hits = 0;                     // collisions made elastic by the per-sphere cap
   int64_t expansions = 0;                   // neighbour-shell rebuilds
   int64_t rebased = 0;                      // spheres changed from outside the engine
+  int64_t stale = 0;                        // pair predictions dropped (partner changed)
   bool reinit = false;                      // predictions started afresh this step
   int max_events = 0;                       // most events of one sphere in this drift
   int max_events_index = -1;                // which sphere
@@ -193,24 +194,10 @@ class EventEngine {
   double mean_neighbours() const;
 
  private:
-  enum { PAIR = -1, SHELL = -2 };
+  enum { PAIR = -1, SHELL = -2, NONE = -3 };
   struct Neighbour {
     int j;
     int64_t img;    // packed image vector of j relative to the owner of the list
-  };
-  struct Event {
-    double t;
-    int a, b;       // spheres (b: pair partner, else 0)
-    int src;        // PAIR, SHELL, or a source index
-    uint32_t ca, cb;
-    int64_t which;    // pair: packed image of b; source: sub-surface or RECHECK
-    bool operator>(const Event &o) const
-    {
-      if (t != o.t) return t > o.t;
-      if (src != o.src) return src > o.src;
-      if (a != o.a) return a > o.a;
-      return b > o.b;
-    }
   };
   // image vectors (periodic box lengths, at most 2^20 in magnitude) packed in 21 bits each
   static constexpr int64_t PIMG_BIAS = 1 << 20, PIMG_MASK = (1 << 21) - 1;
@@ -224,6 +211,7 @@ class EventEngine {
     k[1] = static_cast<int>(((p >> 21) & PIMG_MASK) - PIMG_BIAS);
     k[2] = static_cast<int>(((p >> 42) & PIMG_MASK) - PIMG_BIAS);
   }
+  static constexpr int64_t ZERO_IMAGE = PIMG_BIAS | PIMG_BIAS << 21 | PIMG_BIAS << 42;
   static int64_t negate_image(int64_t p)
   {
     int k[3];
@@ -243,34 +231,77 @@ class EventEngine {
   double epoch_ = 0.0, tend_ = 0.0, T_ = 0.0, delta_ = 0.0, rmax_ = 0.0;
   double g_[3] = {0, 0, 0}, gabs_ = 0.0;
   double len_[3] = {0, 0, 0}, boxlo_[3] = {0, 0, 0}, boxhi_[3] = {0, 0, 0};
+  int ns_ = 0;    // number of sources
   ShellGrid grid_;
-  std::vector<double> xs_, vs_, tloc_, texit_, c_;    // state at local time, shell centres
-  std::vector<uint32_t> count_;
+  struct Sphere {
+    double x[3], v[3];    // lab position and velocity at local time t
+    double t;
+    double texit;         // shell exit
+  };
+  std::vector<Sphere> sp_;
+  std::vector<double> c_;      // shell centres
+  std::vector<int> shift_;    // per sphere: periodic image it is handed out in
+  std::vector<uint32_t> count_;               // changes of each sphere's trajectory
   std::vector<std::vector<Neighbour>> nb_;
-  std::vector<double> xout_, vout_;                   // what the last step handed out
+  std::vector<double> xout_, vout_;    // what the last step handed out
   std::vector<double> rprev_, mprev_;
   std::vector<int> tprev_, maskprev_;
   std::vector<int> dirty_;
   std::vector<char> isdirty_;
-  std::vector<Event> heap_;
+
+  // Each sphere's next event: the earliest of its shell exit, its contacts with the sources
+  // and its earliest pair contact. Only that one sits in the event queue, an indexed binary heap
+  // keyed by (time, sphere). A pair event whose partner changed after the prediction is
+  // dropped when it comes up and the sphere's pairs are predicted again from then on: any
+  // contact of the two before that is found by the partner, which predicted its own pairs
+  // when it changed.
+  std::vector<double> pt_;                      // earliest pair contact
+  std::vector<int> pj_;                         //   its partner (-1 none)
+  std::vector<int64_t> pimg_;                   //   the partner's image
+  std::vector<uint32_t> pcount_;                //   the partner's count at the prediction
+  std::vector<double> st_;                      // per sphere and source: next contact
+  std::vector<int> swhich_;                     //   its sub-surface or RECHECK
+  std::vector<double> key_;                     // the next event's time
+  std::vector<int> kind_;                       //   PAIR, SHELL, a source index or NONE
+  struct Slot {
+    double key;
+    int i;
+  };
+  std::vector<Slot> heap_;    // the queue (keys kept beside the indices for locality)
+  std::vector<int> hpos_;
 
   bool need_fresh(double T, const double *g, double t0) const;
   void start_fresh(double T, const double *g, double t0);
   void rebase(double t, StepStats &st);
-  void push(const Event &e);
-  void state_at(int i, double t, double *xl, double *vl) const;
+  // lab position and velocity of sphere i at internal time t
+  void state_at(int i, double t, double *xl, double *vl) const
+  {
+    const Sphere &p = sp_[i];
+    const double h = t - p.t;
+    const double hh = 0.5 * h * h;
+    for (int d = 0; d < 3; d++) {
+      xl[d] = p.x[d] + p.v[d] * h + g_[d] * hh;
+      vl[d] = p.v[d] + g_[d] * h;
+    }
+  }
   void advance(int i, double t);
   void rebuild(int i, StepStats &st);
   void link(int i);
   void offset(int64_t img, double *off) const;
-  void predict_pair(int a, int b, int64_t img, double t);
+  void predict_pairs(int i, double t, int skip, int64_t skip_img);
   void predict_source(int i, int s, double t);
   void predict_shell(int i, double t);
-  void predict_links(int i, double t, int skip, int64_t skip_img);
-  void predict_sources(int i, double t);
-  void collide(const Event &e, StepStats &st);
-  void collide_source(const Event &e, StepStats &st);
-  void compact_heap();
+  void predict(int i, double t, int skip = -1, int64_t skip_img = 0);
+  void update_key(int i);
+  void collide(int i, StepStats &st);
+  void collide_source(int i, int s, StepStats &st);
+  // the queue
+  static bool before(const Slot &a, const Slot &b)
+  {
+    return a.key < b.key || (a.key == b.key && a.i < b.i);
+  }
+  void sift_up(int p);
+  void sift_down(int p);
 };
 
 }    // namespace HardSphere

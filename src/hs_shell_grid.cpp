@@ -33,11 +33,11 @@ void ShellGrid::build(const double *lo, const double *hi, const bool *periodic, 
     width_[dmax] = len_[dmax] > 0.0 ? len_[dmax] / ncell_[dmax] : 1.0;
     total *= ncell_[dmax];
   }
-  head_.assign(total, -1);
-  next_.assign(n, -1);
-  prev_.assign(n, -1);
+  cap_ = 8;
+  entries_.assign(static_cast<size_t>(total) * cap_, Entry{{0.0, 0.0, 0.0}, -1});
+  cnt_.assign(total, 0);
   cell_.assign(n, -1);
-  cw_.assign(3 * static_cast<size_t>(n), 0.0);
+  slot_.assign(n, -1);
   img_.assign(3 * static_cast<size_t>(n), 0);
 }
 
@@ -45,26 +45,40 @@ void ShellGrid::remove(int i)
 {
   const int c = cell_[i];
   if (c < 0) return;
-  if (prev_[i] >= 0)
-    next_[prev_[i]] = next_[i];
-  else
-    head_[c] = next_[i];
-  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
-  next_[i] = prev_[i] = cell_[i] = -1;
+  Entry *en = &entries_[static_cast<size_t>(c) * cap_];
+  const int last = --cnt_[c];
+  const int k = slot_[i];
+  if (k != last) {
+    en[k] = en[last];
+    slot_[en[k].j] = k;
+  }
+  cell_[i] = slot_[i] = -1;
 }
 
 void ShellGrid::insert(int i, const double *c)
 {
   remove(i);
-  wrap(c, &cw_[3 * i], &img_[3 * i]);
-  const int cell =
-      (cell_coord(cw_[3 * i + 2], 2) * ncell_[1] + cell_coord(cw_[3 * i + 1], 1)) * ncell_[0] +
-      cell_coord(cw_[3 * i], 0);
+  double cw[3];
+  wrap(c, cw, &img_[3 * i]);
+  const int cell = (cell_coord(cw[2], 2) * ncell_[1] + cell_coord(cw[1], 1)) * ncell_[0] +
+      cell_coord(cw[0], 0);
+  if (cnt_[cell] == cap_) {
+    // a full cell: every block grows (rare; blocks stay contiguous for the queries)
+    const int ncap = 2 * cap_;
+    std::vector<Entry> grown(cnt_.size() * ncap, Entry{{0.0, 0.0, 0.0}, -1});
+    for (size_t q = 0; q < cnt_.size(); q++)
+      for (int k = 0; k < cnt_[q]; k++) grown[q * ncap + k] = entries_[q * cap_ + k];
+    entries_.swap(grown);
+    cap_ = ncap;
+  }
+  const int k = cnt_[cell]++;
+  Entry &e = entries_[static_cast<size_t>(cell) * cap_ + k];
+  e.c[0] = cw[0];
+  e.c[1] = cw[1];
+  e.c[2] = cw[2];
+  e.j = i;
   cell_[i] = cell;
-  prev_[i] = -1;
-  next_[i] = head_[cell];
-  if (next_[i] >= 0) prev_[next_[i]] = i;
-  head_[cell] = i;
+  slot_[i] = k;
 }
 
 }    // namespace HardSphere

@@ -38,10 +38,16 @@ class ShellGrid {
   int ncell_[3] = {1, 1, 1};
   double lo_[3] = {0, 0, 0}, len_[3] = {0, 0, 0}, width_[3] = {1, 1, 1};
   bool periodic_[3] = {false, false, false};
-  std::vector<int> head_;                 // per cell: first point, -1 if empty
-  std::vector<int> next_, prev_, cell_;    // per point: doubly linked lists of the cells
-  std::vector<double> cw_;                // per point: wrapped position
-  std::vector<int> img_;                  // per point: c = cw + img L
+  // per cell a block of cap_ entries (wrapped position and point index), cnt_ of them used
+  struct Entry {
+    double c[3];
+    int j;
+  };
+  int cap_ = 8;
+  std::vector<Entry> entries_;
+  std::vector<int> cnt_;
+  std::vector<int> cell_, slot_;    // per point: its cell (-1: not filed) and slot there
+  std::vector<int> img_;            // per point: c = wrapped position + img L
 
   void wrap(const double *c, double *cw, int *img) const;
   int cell_coord(double p, int d) const
@@ -91,35 +97,53 @@ template <class F> void ShellGrid::query(const double *p, double radius, F &&f) 
     }
   }
   const double r2 = radius * radius;
-  for (int cz = clo[2]; cz <= chi[2]; cz++) {
-    int wz = cz, sz = 0;
-    if (periodic_[2]) {
-      sz = static_cast<int>(std::floor(static_cast<double>(cz) / ncell_[2]));
-      wz = cz - sz * ncell_[2];
+  // wrapped cell index and image shift of each cell coordinate in range, per dimension
+  constexpr int MAXR = 16;
+  int wbuf[3][MAXR], sbuf[3][MAXR];
+  std::vector<int> wbig[3], sbig[3];
+  int *wc[3], *sc[3];
+  for (int d = 0; d < 3; d++) {
+    const int span = chi[d] - clo[d] + 1;
+    if (span <= MAXR) {
+      wc[d] = wbuf[d];
+      sc[d] = sbuf[d];
+    } else {    // a very long query: rare
+      wbig[d].resize(span);
+      sbig[d].resize(span);
+      wc[d] = wbig[d].data();
+      sc[d] = sbig[d].data();
     }
-    for (int cy = clo[1]; cy <= chi[1]; cy++) {
-      int wy = cy, sy = 0;
-      if (periodic_[1]) {
-        sy = static_cast<int>(std::floor(static_cast<double>(cy) / ncell_[1]));
-        wy = cy - sy * ncell_[1];
+    for (int c = 0; c < span; c++) {
+      int cc = clo[d] + c, sh = 0;
+      if (periodic_[d]) {
+        sh = cc >= 0 ? cc / ncell_[d] : -((-cc - 1) / ncell_[d]) - 1;
+        cc -= sh * ncell_[d];
       }
+      wc[d][c] = cc;
+      sc[d][c] = sh;
+    }
+  }
+  for (int z = 0; z <= chi[2] - clo[2]; z++) {
+    const int wz = wc[2][z], sz = sc[2][z];
+    const double oz = sz * len_[2] - pw[2];
+    for (int y = 0; y <= chi[1] - clo[1]; y++) {
+      const int wy = wc[1][y], sy = sc[1][y];
+      const double oy = sy * len_[1] - pw[1];
       const int row = (wz * ncell_[1] + wy) * ncell_[0];
-      for (int cx = clo[0]; cx <= chi[0]; cx++) {
-        int wx = cx, sx = 0;
-        if (periodic_[0]) {
-          sx = static_cast<int>(std::floor(static_cast<double>(cx) / ncell_[0]));
-          wx = cx - sx * ncell_[0];
-        }
-        const double off[3] = {sx * len_[0], sy * len_[1], sz * len_[2]};
-        for (int j = head_[row + wx]; j >= 0; j = next_[j]) {
-          const double *c = &cw_[3 * j];
-          const double dx = c[0] + off[0] - pw[0];
-          const double dy = c[1] + off[1] - pw[1];
-          const double dz = c[2] + off[2] - pw[2];
+      for (int xx = 0; xx <= chi[0] - clo[0]; xx++) {
+        const int sx = sc[0][xx];
+        const double ox = sx * len_[0] - pw[0];
+        const int cell = row + wc[0][xx];
+        const Entry *en = &entries_[static_cast<size_t>(cell) * cap_];
+        const int m = cnt_[cell];
+        for (int q = 0; q < m; q++) {
+          const double *c = en[q].c;
+          const double dx = c[0] + ox, dy = c[1] + oy, dz = c[2] + oz;
           if (dx * dx + dy * dy + dz * dz >= r2) continue;
-          // c_j + k L = cw_j + off + pimg L  =>  k = s - img_j + pimg
-          const int k[3] = {sx - img_[3 * j] + pimg[0], sy - img_[3 * j + 1] + pimg[1],
-                            sz - img_[3 * j + 2] + pimg[2]};
+          // c_j + k L = cw_j + s L + pimg L  =>  k = s - img_j + pimg
+          const int j = en[q].j;
+          const int *ij = &img_[3 * j];
+          const int k[3] = {sx - ij[0] + pimg[0], sy - ij[1] + pimg[1], sz - ij[2] + pimg[2]};
           f(j, k);
         }
       }

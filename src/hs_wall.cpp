@@ -45,6 +45,7 @@ void Wall::init_tallies()
 double Wall::gap_at(const WallSurface &w, const double *y, double radius) const
 {
   const double z = dot3(w.n, y);
+  if (w.kind == WallSurface::PLANE) return z - radius;
   double yp[3];
   perp(y, w.n, yp);
   const double r = norm3(yp);
@@ -449,12 +450,21 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
 {
   if (mask && !((*mask)[i] & groupbit)) return -1.0;
   double best = -1.0;
+  const double L = tend - t;
   for (size_t s = 0; s < surfaces.size(); s++) {
     if (!active_[s]) continue;
+    const WallSurface &w = surfaces[s];
     double y[3], u[3];
-    relative(surfaces[s], t, t, x, v, y, u);    // the wall state is cached for contact()
-    const double gp = gap_at(surfaces[s], y, radius);
+    relative(w, t, t, x, v, y, u);    // the wall state is cached for contact()
+    const double gp = gap_at(w, y, radius);
     if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
+    if (w.kind == WallSurface::PLANE && gp > 0.0) {
+      // a plane out of reach until tend costs nothing more: the gap's lower bound
+      // f + min(f', 0) L - M L^2 / 2 stays positive (M bounds |f''|)
+      const double fp = dot3(w.n, u);
+      const double M = std::fabs(dot3(w.n, g_)) + motion.accel_bound(w.n);
+      if (gp + std::min(fp, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+    }
     bool recheck;
     const double tc = contact(surfaces[s], t, tend, x, v, radius, recheck);
     if (tc >= 0.0 && (best < 0.0 || tc < best)) {

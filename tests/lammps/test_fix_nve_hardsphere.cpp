@@ -324,6 +324,35 @@ TEST_F(FixTest, RestartReproducesUninterruptedRun)
   if (me == 0) std::remove(file.c_str());
 }
 
+// A restart file written in the middle of a run (the restart command): the fix starts its
+// predictions afresh at that step in both runs, so the continued run repeats the rest exactly.
+TEST_F(FixTest, RestartWrittenMidRunReproduces)
+{
+  const std::string file = "hs_fix_midrun_" + std::to_string(nprocs()) + ".rst";
+  commands({"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
+            "lattice fcc 0.4", "region b block 0 4 0 4 0 4", "create_box 1 b",
+            "create_atoms 1 box", "set type 1 diameter 1.0", "set type 1 mass 1.0",
+            "velocity all create 1.0 5 dist gaussian mom yes loop geom", "pair_style hardsphere",
+            "pair_coeff 1 1 1.0 -1.0", "fix hs all nve/hardsphere", "timestep 0.02",
+            "restart 600 " + file, "run 1200"});
+  auto straight = global_state(lmp);
+  const double ncoll = fixvec(2);
+  destroy();
+  create();
+  // a single file name gets the time step appended
+  commands({"read_restart " + file + ".600", "comm_modify vel yes",
+            "fix hs all nve/hardsphere", "timestep 0.02", "run 600"});
+  auto resumed = global_state(lmp);
+  EXPECT_GT(ncoll, 1000);
+  EXPECT_EQ(fixvec(2), ncoll);
+  EXPECT_LT(max_abs_diff(straight, resumed), 1e-10);
+  MPI_Barrier(MPI_COMM_WORLD);
+  int me;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  if (me == 0)
+    for (const char *step : {".600", ".1200"}) std::remove((file + step).c_str());
+}
+
 TEST_F(FixTest, BadInput)
 {
   // a LAMMPS instance is not reused after an error raised during run setup
@@ -338,6 +367,7 @@ TEST_F(FixTest, BadInput)
   EXPECT_LMP_ERROR("Unknown fix nve/hardsphere keyword: bogus",
                    command("fix hs all nve/hardsphere bogus 1"));
   EXPECT_LMP_ERROR("vmin = -1 must be >= 0", command("fix hs all nve/hardsphere vmin -1"));
+  EXPECT_LMP_ERROR("shell = 0 must be > 0 and <= 100", command("fix hs all nve/hardsphere shell 0"));
   EXPECT_LMP_ERROR("maxevents = 0 must be >= 1", command("fix hs all nve/hardsphere maxevents 0"));
   EXPECT_LMP_ERROR("Unknown fix nve/hardsphere drift mode curved",
                    command("fix hs all nve/hardsphere drift curved"));

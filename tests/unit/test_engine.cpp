@@ -348,3 +348,142 @@ TEST(Engine, VminMakesSlowCollisionsElastic)
   EXPECT_NEAR(e.v[0], -0.05, 1e-15);
   EXPECT_NEAR(st.dissipated, 0.0, 1e-18);
 }
+
+// The engine keeps its predictions from step to step; velocities and positions changed between
+// steps by the caller (a force's kick, a periodic wrap, a user command) must be seen.
+TEST(Engine, PredictionsSeeChangesBetweenSteps)
+{
+  EventEngine e;
+  e.resize(3);
+  for (int i = 0; i < 3; i++) {
+    e.radius[i] = 0.5;
+    e.mass[i] = 1.0;
+    e.type[i] = 1;
+  }
+  // sphere 0 heads for sphere 1 (contact at t = 3); sphere 2 rests far away
+  e.x = {0.0, 0.0, 0.0, 4.0, 0.0, 0.0, 0.0, 8.0, 0.0};
+  e.v = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const double lo[3] = {-20, -20, -20}, hi[3] = {20, 20, 20};
+  const bool per[3] = {false, false, false};
+  e.set_box(lo, hi, per);
+  CoeffTable c = table(1.0, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  e.set_params(p);
+  EXPECT_EQ(e.step(1.0, nullptr, 0.0).collisions, 0);
+  // a kick reverses sphere 0: the predicted contact at t = 3 must not happen
+  e.v[0] = -1.0;
+  int64_t n = 0;
+  for (int s = 1; s < 6; s++) n += e.step(1.0, nullptr, s).collisions;
+  EXPECT_EQ(n, 0);
+  EXPECT_NEAR(e.x[0], 1.0 - 5.0, 1e-14);
+  // a command moves sphere 2 into the path of sphere 0 (at x = -7, y = 0; sphere 0 is at -4):
+  // contact at t = 8
+  e.x[6] = -7.0;
+  e.x[7] = 0.0;
+  for (int s = 6; s < 10; s++) n += e.step(1.0, nullptr, s).collisions;
+  EXPECT_EQ(n, 1);
+  EXPECT_NEAR(e.v[0], 0.0, 1e-14);
+  EXPECT_NEAR(e.v[6], -1.0, 1e-14);
+  EXPECT_NEAR(e.x[6], -7.0 - 2.0, 1e-13);    // moving since t = 8
+  EXPECT_NEAR(e.x[0], -6.0, 1e-13);          // at rest since t = 8
+}
+
+// A sphere crossing a periodic box many times, through many shell exits, meets a resting one
+// exactly when the straight-line contact with the nearest image says (an oracle without any
+// cells, shells or lists).
+TEST(Engine, LongFlightThroughPeriodicImages)
+{
+  EventEngine e;
+  e.resize(2);
+  for (int i = 0; i < 2; i++) {
+    e.radius[i] = 0.5;
+    e.mass[i] = 1.0;
+    e.type[i] = 1;
+  }
+  const double L = 10.0;
+  const double x0[3] = {0.3, 0.2, 5.0}, v0[3] = {1.0, 0.0777, 0.0};
+  const double xb[3] = {5.0, 5.0, 5.0};
+  e.x = {x0[0], x0[1], x0[2], xb[0], xb[1], xb[2]};
+  e.v = {v0[0], v0[1], v0[2], 0.0, 0.0, 0.0};
+  const double lo[3] = {0, 0, 0}, hi[3] = {L, L, L};
+  const bool per[3] = {true, true, true};
+  e.set_box(lo, hi, per);
+  CoeffTable c = table(1.0, 1.0);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  p.shell = 0.2;
+  e.set_params(p);
+  // oracle: earliest contact with any image of sphere 1
+  double tbest = 1e300, nrm[3] = {0, 0, 0};
+  for (int i = -2; i <= 30; i++)
+    for (int j = -2; j <= 5; j++) {
+      const double dx[3] = {xb[0] + i * L - x0[0], xb[1] + j * L - x0[1], 0.0};
+      // relative velocity of sphere 1 seen from sphere 0: -v0
+      const double b = -dot3(dx, v0), a = dot3(v0, v0), cc = dot3(dx, dx) - 1.0;
+      const double disc = b * b - a * cc;
+      if (b >= 0.0 || disc < 0.0) continue;
+      const double t = (-b - std::sqrt(disc)) / a;
+      if (t < tbest) {
+        tbest = t;
+        for (int k = 0; k < 3; k++) nrm[k] = dx[k] - v0[k] * t;
+      }
+    }
+  ASSERT_LT(tbest, 250.0);
+  ASSERT_GT(tbest, 3.0 * L);    // several crossings first
+  const double dt = 0.7, tend = std::ceil(tbest / dt + 3.0) * dt;
+  int64_t n = 0, shells = 0;
+  for (double t = 0.0; t < tend - 0.5 * dt; t += dt) {
+    const StepStats st = e.step(dt, nullptr, t);
+    n += st.collisions;
+    shells += st.expansions;
+  }
+  EXPECT_EQ(n, 1);
+  EXPECT_GT(shells, 100);
+  // equal masses, elastic and smooth: the normal components are exchanged
+  const double vn = dot3(v0, nrm);
+  double expect0[3], expect1[3];
+  for (int k = 0; k < 3; k++) {
+    const double va = v0[k] - vn * nrm[k], vb = vn * nrm[k];
+    expect0[k] = x0[k] + v0[k] * tbest + va * (tend - tbest);
+    expect1[k] = xb[k] + vb * (tend - tbest);
+    EXPECT_NEAR(e.v[k], va, 1e-12);
+    EXPECT_NEAR(e.v[3 + k], vb, 1e-12);
+  }
+  for (int k = 0; k < 3; k++) {
+    EXPECT_NEAR(e.x[k], expect0[k], 1e-9);
+    EXPECT_NEAR(e.x[3 + k], expect1[k], 1e-9);
+  }
+}
+
+// Predictions kept across steps give the same dynamics as predictions started afresh at every
+// step (as far as round-off lets two chaotic runs agree over a few collisions per sphere).
+TEST(Engine, PersistentPredictionsMatchFreshOnes)
+{
+  EventEngine a, b;
+  make_gas(a, 5, 0.05, 11, true);
+  make_gas(b, 5, 0.05, 11, true);
+  CoeffTable c = table(0.8, 0.5);
+  a.set_coeffs(&c);
+  b.set_coeffs(&c);
+  int64_t na = 0, nb = 0;
+  for (int s = 0; s < 30; s++) {
+    b.invalidate();
+    const StepStats sa = a.step(0.1, nullptr, 0.1 * s), sb = b.step(0.1, nullptr, 0.1 * s);
+    EXPECT_FALSE(sa.reinit && s > 0);
+    EXPECT_TRUE(sb.reinit);
+    na += sa.collisions;
+    nb += sb.collisions;
+  }
+  EXPECT_GT(na, 100);
+  EXPECT_EQ(na, nb);
+  double worst = 0.0;
+  for (int k = 0; k < 3 * a.n; k++) {
+    worst = std::max(worst, std::fabs(a.x[k] - b.x[k]));
+    worst = std::max(worst, std::fabs(a.v[k] - b.v[k]));
+    worst = std::max(worst, std::fabs(a.w[k] - b.w[k]));
+  }
+  EXPECT_LT(worst, 1e-8);
+}
