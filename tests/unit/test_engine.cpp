@@ -90,6 +90,27 @@ CoeffTable table(double en, double et)
   return c;
 }
 
+// n unit-diameter, unit-mass smooth spheres in the cube [lo, hi]^3 with the coefficients c
+// (which must outlive the engine's use) and spin off.
+void unit_spheres(EventEngine &e, int n, double lo, double hi, bool periodic, const CoeffTable &c,
+                  double shell = 0.5)
+{
+  e.resize(n);
+  for (int i = 0; i < n; i++) {
+    e.radius[i] = 0.5;
+    e.mass[i] = 1.0;
+    e.type[i] = 1;
+  }
+  const double blo[3] = {lo, lo, lo}, bhi[3] = {hi, hi, hi};
+  const bool per[3] = {periodic, periodic, periodic};
+  e.set_box(blo, bhi, per);
+  e.set_coeffs(&c);
+  EngineParams p;
+  p.spin = false;
+  p.shell = shell;
+  e.set_params(p);
+}
+
 }    // namespace
 
 TEST(Engine, NewtonsCradle)
@@ -354,23 +375,11 @@ TEST(Engine, VminMakesSlowCollisionsElastic)
 TEST(Engine, PredictionsSeeChangesBetweenSteps)
 {
   EventEngine e;
-  e.resize(3);
-  for (int i = 0; i < 3; i++) {
-    e.radius[i] = 0.5;
-    e.mass[i] = 1.0;
-    e.type[i] = 1;
-  }
+  const CoeffTable c = table(1.0, 1.0);
+  unit_spheres(e, 3, -20.0, 20.0, false, c);
   // sphere 0 heads for sphere 1 (contact at t = 3); sphere 2 rests far away
   e.x = {0.0, 0.0, 0.0, 4.0, 0.0, 0.0, 0.0, 8.0, 0.0};
   e.v = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  const double lo[3] = {-20, -20, -20}, hi[3] = {20, 20, 20};
-  const bool per[3] = {false, false, false};
-  e.set_box(lo, hi, per);
-  CoeffTable c = table(1.0, 1.0);
-  e.set_coeffs(&c);
-  EngineParams p;
-  p.spin = false;
-  e.set_params(p);
   EXPECT_EQ(e.step(1.0, nullptr, 0.0).collisions, 0);
   // a kick reverses sphere 0: the predicted contact at t = 3 must not happen
   e.v[0] = -1.0;
@@ -396,26 +405,13 @@ TEST(Engine, PredictionsSeeChangesBetweenSteps)
 TEST(Engine, LongFlightThroughPeriodicImages)
 {
   EventEngine e;
-  e.resize(2);
-  for (int i = 0; i < 2; i++) {
-    e.radius[i] = 0.5;
-    e.mass[i] = 1.0;
-    e.type[i] = 1;
-  }
   const double L = 10.0;
+  const CoeffTable c = table(1.0, 1.0);
+  unit_spheres(e, 2, 0.0, L, true, c, 0.2);
   const double x0[3] = {0.3, 0.2, 5.0}, v0[3] = {1.0, 0.0777, 0.0};
   const double xb[3] = {5.0, 5.0, 5.0};
   e.x = {x0[0], x0[1], x0[2], xb[0], xb[1], xb[2]};
   e.v = {v0[0], v0[1], v0[2], 0.0, 0.0, 0.0};
-  const double lo[3] = {0, 0, 0}, hi[3] = {L, L, L};
-  const bool per[3] = {true, true, true};
-  e.set_box(lo, hi, per);
-  CoeffTable c = table(1.0, 1.0);
-  e.set_coeffs(&c);
-  EngineParams p;
-  p.spin = false;
-  p.shell = 0.2;
-  e.set_params(p);
   // oracle: earliest contact with any image of sphere 1
   double tbest = 1e300, nrm[3] = {0, 0, 0};
   for (int i = -2; i <= 30; i++)
