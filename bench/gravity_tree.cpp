@@ -59,7 +59,12 @@ int main(int argc, char **argv)
       int order;
       double theta;
     };
-    for (const Cfg cfg : {Cfg{0, 0.5}, Cfg{2, 0.7}, Cfg{2, 0.5}, Cfg{2, 0.4}, Cfg{2, 0.3}}) {
+    std::vector<Cfg> cfgs = {Cfg{0, 0.5}};
+    if (argc > 2)
+      for (int k = 2; k < argc; k++) cfgs.push_back(Cfg{2, std::atof(argv[k])});
+    else
+      for (double th : {0.7, 0.6, 0.5, 0.4, 0.3}) cfgs.push_back(Cfg{2, th});
+    for (const Cfg cfg : cfgs) {
       std::vector<double> a(3 * n), p(n);
       t = now();
       GravityTree tree(cfg.order);
@@ -77,7 +82,7 @@ int main(int argc, char **argv)
         err[k] = std::sqrt(e2 / a2);
       }
       std::sort(err.begin(), err.end());
-      std::printf("| %ld | tree, %s | %.1f | %.3g | %.2e | %.2e | %.1f |\n", n,
+      std::printf("| %ld | tree, %s | %.2g | %.3g | %.2e | %.2e | %.1f |\n", n,
                   cfg.order ? "quadrupole" : "monopole", cfg.theta, ttree, err[ns / 2],
                   err[static_cast<int>(0.99 * ns)], tdirect / ttree);
       std::fflush(stdout);

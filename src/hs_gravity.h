@@ -38,6 +38,7 @@ class GravityTree {
     double mass;
     double quad[6];          // traceless quadrupole about com: xx yy zz xy xz yz
     double side;             // edge of the (cubic) cell
+    double centre[3];        // its geometric centre
     double delta;            // distance from com to the cell's geometric centre
     double rmax;             // largest source radius in the cell (softening reach)
     int first, count;        // sources order[first .. first + count)
@@ -55,6 +56,12 @@ class GravityTree {
   // Barnes (1994) (delta, the offset of the centre of mass from the cell centre, opens cells
   // whose mass sits near the target, where the plain criterion can give unbounded errors), and
   // the radii, which keep overlapping pairs exact.
+  // The walk is done once per leaf of the tree for all targets inside that leaf's cube (an
+  // interaction list shared by them), with the criterion met by every point of the cube: each
+  // target's field is then at least as accurate as with a walk of its own, and it depends only
+  // on the sources and the target, not on which other targets are asked for (so the result is
+  // the same however the targets are split among calls or ranks). Targets outside every leaf,
+  // or larger than the leaf's sources, get a walk of their own.
   void field(int nt, const double *xt, const double *rt, const long *idt, double theta, double *a,
              double *phi, long *interactions = nullptr) const;
 
@@ -68,6 +75,9 @@ class GravityTree {
   std::vector<long> id_;
   bool have_ids_ = false;
   int build_node(int first, int count, const double *lo, double side, int depth);
+  int leaf_of(const double *x, double r) const;
+  void walk_one(const double *x, double r, long id, bool skip, double theta, double *a,
+                double &phi, long &count) const;
   void finish_node(Node &nd) const;
 };
 
