@@ -5,8 +5,10 @@
 
 // fix gravity/tree: every rank gathers the group's positions, masses and radii, evaluates the
 // field at its own atoms (direct sum or its copy of the octree) and adds G m a to their forces.
-// The field is kept per atom (it migrates with the atoms), so that with "every k" the forces of
-// the steps between evaluations reuse it.
+// The field is kept per atom (it migrates with the atoms). With "every k" it is evaluated every
+// k steps and applied as multiple time stepping does (r-RESPA's impulse form): k times over at
+// the evaluation steps and not at all in between, so that every block of k steps begins and
+// ends with a kick of k dt / 2 by the field; blocks are cut short where a run ends.
 
 #include "fix_gravity_tree.h"
 
@@ -29,7 +31,7 @@ using namespace FixConst;
 FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), G(-1.0), method(AUTO), order(2), every(1), theta(0.5),
     auto_threshold(3000), field(nullptr), energy(0.0), energy_all(0.0), used_tree(0),
-    interactions(0), have_field(false)
+    interactions(0), next_eval(0), block(1), adjust(0)
 {
   if (!atom->rmass_flag && !atom->mass)
     error->all(FLERR, "Fix gravity/tree needs per-atom or per-type masses");
@@ -104,7 +106,9 @@ FixGravityTree::~FixGravityTree()
 
 int FixGravityTree::setmask()
 {
-  return POST_FORCE;
+  int mask = POST_FORCE;
+  if (every > 1) mask |= END_OF_STEP;
+  return mask;
 }
 
 void FixGravityTree::init()
@@ -113,17 +117,61 @@ void FixGravityTree::init()
     error->all(FLERR, "Fix gravity/tree needs non-periodic boundaries (no Ewald sum of images)");
 }
 
+// Length of the block of steps that starts at an evaluation at 'step': up to the next
+// multiple of every, or to the end of the run.
+int FixGravityTree::block_after(bigint step) const
+{
+  const bigint to_grid = every - step % every;
+  const bigint to_end = update->laststep - step;
+  return static_cast<int>(to_end < to_grid ? to_end : to_grid);
+}
+
 void FixGravityTree::setup(int vflag)
 {
-  have_field = false;
-  post_force(vflag);
+  // the run's first block opens here: its kick (in the run's first step) is as long as the block
+  v_init(vflag);
+  evaluate();
+  block = every > 1 ? block_after(update->ntimestep) : 1;
+  next_eval = update->ntimestep + block;
+  adjust = 0;
+  apply(block);
 }
 
 void FixGravityTree::post_force(int vflag)
 {
   v_init(vflag);
-  if (!have_field || update->ntimestep % every == 0) evaluate();
-  apply();
+  if (every == 1) {
+    evaluate();
+    apply(1);
+    return;
+  }
+  if (update->ntimestep < next_eval) {
+    // inside a block the field does not act (its energy and virial are still reported)
+    apply(0);
+    return;
+  }
+  // the block that ends here closes with a kick as long as itself; the next one opens with a
+  // kick as long as the next block, which end_of_step sets up after this step's closing kick
+  evaluate();
+  const int closing = block;
+  block = update->ntimestep < update->laststep ? block_after(update->ntimestep) : 0;
+  next_eval = update->ntimestep + (block > 0 ? block : every);
+  adjust = block - closing;
+  apply(closing);
+}
+
+void FixGravityTree::end_of_step()
+{
+  if (adjust == 0) return;
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  double **f = atom->f;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+    for (int c = 0; c < 3; c++) f[i][c] += adjust * G * m * field[i][c] / force->ftm2v;
+  }
+  adjust = 0;
 }
 
 // the field at the local atoms of the group, from all atoms of the group
@@ -187,10 +235,11 @@ void FixGravityTree::evaluate()
     for (int c = 0; c < 3; c++) field[i][c] = a[3 * k + c];
     field[i][3] = phi[k];
   }
-  have_field = true;
 }
 
-void FixGravityTree::apply()
+// Adds scale times the field's forces to the atoms; the energy and virial are those of the
+// field itself.
+void FixGravityTree::apply(int scale)
 {
   const int nlocal = atom->nlocal;
   const int *mask = atom->mask;
@@ -204,7 +253,7 @@ void FixGravityTree::apply()
     double fi[3];
     for (int c = 0; c < 3; c++) {
       fi[c] = G * m * field[i][c] / ftm2v;
-      f[i][c] += fi[c];
+      f[i][c] += scale * fi[c];
     }
     energy += 0.5 * G * m * field[i][3] * mvv2e;
     if (evflag) {

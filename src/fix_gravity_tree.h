@@ -23,6 +23,7 @@ class FixGravityTree : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
   double memory_usage() override;
@@ -41,10 +42,14 @@ class FixGravityTree : public Fix {
   double energy, energy_all;
   int used_tree;         // the method of the last evaluation
   long interactions;
-  bool have_field;
+  // every k as multiple time stepping: the field is applied k times over at evaluation steps
+  bigint next_eval;    // the next evaluation step
+  int block;           // length (steps) of the block running now
+  int adjust;          // end_of_step: multiples of the field to add for the next opening kick
 
   void evaluate();
-  void apply();
+  void apply(int scale);
+  int block_after(bigint step) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -148,6 +148,36 @@ TEST_F(GravityTest, TwoBodyOrbitWithHardSphereIntegrator)
     }
 }
 
+// every k: the field applied as multiple time stepping (k times over at the evaluation steps)
+// keeps the orbit's energy and period, also when runs end in the middle of a block
+TEST_F(GravityTest, EveryKeepsTheOrbit)
+{
+  commands({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
+            "region b block -5 5 -5 5 -5 5", "create_box 1 b", "create_atoms 1 single 1 0 0",
+            "create_atoms 1 single -1 0 0", "set group all diameter 0.1",
+            "set group all mass 1.0", "comm_modify vel yes cutoff 5"});
+  const double w = 0.5, P = 2 * M_PI / w;
+  commands({fmt::format("set atom 1 vx 0 vy {} vz 0", w), fmt::format("set atom 2 vx 0 vy {} vz 0", -w),
+            "pair_style hardsphere", "pair_coeff * * 1.0 1.0", "fix hs all nve/hardsphere",
+            "fix g all gravity/tree G 1 method direct every 10",
+            fmt::format("timestep {}", P / 2000), "compute ke all ke", "run 0 post no"});
+  auto energy = [&]() {
+    return lmp->modify->get_compute_by_id("ke")->compute_scalar() +
+        lmp->modify->get_fix_by_id("g")->compute_scalar();
+  };
+  const double e0 = energy();
+  commands({"run 7003 post no", "run 12997 post no"});    // 10 orbits, split within a block
+  // a symplectic scheme: the energy to round-off (a field held for k steps instead breaks energy
+  // conservation: bench/gravity_every.cpp), the
+  // phase error that of leapfrog with the outer step 10 dt (100 times that of every 1, 2e-4)
+  EXPECT_NEAR(energy() / e0, 1.0, 1e-9);
+  for (int i = 0; i < lmp->atom->nlocal; i++)
+    if (lmp->atom->tag[i] == 1) {
+      EXPECT_NEAR(lmp->atom->x[i][0], 1.0, 1e-3);
+      EXPECT_NEAR(lmp->atom->x[i][1], 0.0, 3e-2);
+    }
+}
+
 // The same forces on any number of ranks as on one (the tree's sums only change order)
 TEST_F(GravityTest, SameForcesOnAnyRankCount)
 {
