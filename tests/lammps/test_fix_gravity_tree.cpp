@@ -66,6 +66,22 @@ std::vector<std::string> cloud_commands(int n)
   return c;
 }
 
+// Two unit masses at +-1 on a circular orbit with G = 1 (w^2 = G m / (4 a^3): w = 1/2, period
+// 4 pi), integrated by fix nve/hardsphere with fix gravity/tree (options 'gravity'), 2000 steps
+// per period, up to 'run 0'
+std::vector<std::string> orbit_commands(const std::string &gravity)
+{
+  const double w = 0.5, P = 2 * M_PI / w;
+  return {"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
+          "region b block -5 5 -5 5 -5 5", "create_box 1 b", "create_atoms 1 single 1 0 0",
+          "create_atoms 1 single -1 0 0", "set group all diameter 0.1", "set group all mass 1.0",
+          "comm_modify vel yes cutoff 5", fmt::format("set atom 1 vx 0 vy {} vz 0", w),
+          fmt::format("set atom 2 vx 0 vy {} vz 0", -w), "pair_style hardsphere",
+          "pair_coeff * * 1.0 1.0", "fix hs all nve/hardsphere",
+          "fix g all gravity/tree G 1 method direct " + gravity,
+          fmt::format("timestep {}", P / 2000), "compute ke all ke", "run 0 post no"};
+}
+
 class GravityTest : public LAMMPSFixture {
  protected:
   void cloud(int n) { commands(cloud_commands(n)); }
@@ -123,17 +139,7 @@ TEST_F(GravityTest, TreeAgreesWithDirectSum)
 
 TEST_F(GravityTest, TwoBodyOrbitWithHardSphereIntegrator)
 {
-  // equal masses 1 at +-1 on a circular orbit, G = 1: w^2 = G m / (4 a^3), period 4 pi
-  commands({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
-            "region b block -5 5 -5 5 -5 5", "create_box 1 b", "create_atoms 1 single 1 0 0",
-            "create_atoms 1 single -1 0 0", "set group all diameter 0.1",
-            "set group all mass 1.0", "comm_modify vel yes cutoff 5"});
-  const double w = 0.5, P = 2 * M_PI / w;
-  commands({fmt::format("set atom 1 vx 0 vy {} vz 0", w), fmt::format("set atom 2 vx 0 vy {} vz 0", -w),
-            "pair_style hardsphere", "pair_coeff * * 1.0 1.0",
-            "fix hs all nve/hardsphere", "fix g all gravity/tree G 1 method direct",
-            fmt::format("timestep {}", P / 2000), "compute ke all ke",
-            "run 0 post no"});
+  commands(orbit_commands(""));
   const double e0 = lmp->modify->get_compute_by_id("ke")->compute_scalar() +
       lmp->modify->get_fix_by_id("g")->compute_scalar();
   command("run 20000 post no");    // 10 orbits
@@ -152,15 +158,7 @@ TEST_F(GravityTest, TwoBodyOrbitWithHardSphereIntegrator)
 // keeps the orbit's energy and period, also when runs end in the middle of a block
 TEST_F(GravityTest, EveryKeepsTheOrbit)
 {
-  commands({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
-            "region b block -5 5 -5 5 -5 5", "create_box 1 b", "create_atoms 1 single 1 0 0",
-            "create_atoms 1 single -1 0 0", "set group all diameter 0.1",
-            "set group all mass 1.0", "comm_modify vel yes cutoff 5"});
-  const double w = 0.5, P = 2 * M_PI / w;
-  commands({fmt::format("set atom 1 vx 0 vy {} vz 0", w), fmt::format("set atom 2 vx 0 vy {} vz 0", -w),
-            "pair_style hardsphere", "pair_coeff * * 1.0 1.0", "fix hs all nve/hardsphere",
-            "fix g all gravity/tree G 1 method direct every 10",
-            fmt::format("timestep {}", P / 2000), "compute ke all ke", "run 0 post no"});
+  commands(orbit_commands("every 10"));
   auto energy = [&]() {
     return lmp->modify->get_compute_by_id("ke")->compute_scalar() +
         lmp->modify->get_fix_by_id("g")->compute_scalar();
