@@ -9,10 +9,10 @@
 // which it hands the spheres back. Between events every sphere moves ballistically under one
 // uniform acceleration g (g = 0 for straight lines), x + v h + g h^2 / 2, so the relative
 // motion of two spheres is a straight line and every pair contact is the root of a quadratic.
-// Each sphere keeps its own local time (it is advanced only when it takes part in an event)
-// and an event counter; events sit in a binary heap and one whose spheres changed since it was
-// predicted is dropped (lazy invalidation). After an event only the spheres involved are
-// predicted again.
+// Each sphere keeps its own local time (it is advanced only when it takes part in an event),
+// an event counter and its next event, which alone sits in the queue (an indexed binary heap);
+// after an event only the spheres involved are predicted again, and a pair event whose partner
+// has changed since is dropped when it comes up (lazy invalidation).
 //
 // Candidate pairs come from neighbour shells (as in Smallenburg's EDMD code): each sphere has
 // a shell centre c_i, where it was when its list was built, and must stay within delta of it;
