@@ -568,5 +568,5 @@ int FixNVEHardsphere::maxsize_restart()
 double FixNVEHardsphere::memory_usage()
 {
   return (double) atom->nmax * sizeof(double) + (double) recvbuf.capacity() * sizeof(double) +
-      (double) engine->n * 30 * sizeof(double);
+      engine->memory_bytes();
 }

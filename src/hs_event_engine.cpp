@@ -57,6 +57,23 @@ double EventEngine::mean_neighbours() const
   return sum / n;
 }
 
+double EventEngine::memory_bytes() const
+{
+  double b = static_cast<double>(sp_.capacity() * sizeof(Sphere));
+  for (const auto &l : nb_) b += static_cast<double>(l.capacity() * sizeof(Neighbour));
+  b += static_cast<double>((x.capacity() + v.capacity() + w.capacity() + radius.capacity() +
+                            mass.capacity() + last_collision.capacity() + c_.capacity() +
+                            xout_.capacity() + vout_.capacity() + pt_.capacity() +
+                            st_.capacity() + key_.capacity()) *
+                           sizeof(double));
+  b += static_cast<double>((type.capacity() + mask.capacity() + events.capacity() +
+                            shift_.capacity() + pj_.capacity() + swhich_.capacity() +
+                            kind_.capacity() + hpos_.capacity()) *
+                           sizeof(int));
+  b += static_cast<double>(heap_.capacity() * sizeof(Slot) + nb_.capacity() * sizeof(nb_[0]));
+  return b + grid_.memory_bytes();
+}
+
 /* ----------------------------------------------------------------------
    the event queue: an indexed binary heap of spheres keyed by their next event
 ------------------------------------------------------------------------- */

@@ -192,6 +192,8 @@ class EventEngine {
   int nsources() const { return static_cast<int>(sources_.size()); }
   // mean number of neighbours per sphere in the shells (diagnostics)
   double mean_neighbours() const;
+  // bytes held by the engine (sphere arrays, neighbour lists, grid, queue)
+  double memory_bytes() const;
 
  private:
   enum { PAIR = -1, SHELL = -2, NONE = -3 };

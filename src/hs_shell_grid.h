@@ -29,6 +29,13 @@ class ShellGrid {
   void remove(int i);
   bool filed(int i) const { return cell_[i] >= 0; }
   const double *length() const { return len_; }
+  double memory_bytes() const
+  {
+    return static_cast<double>(entries_.capacity() * sizeof(Entry) +
+                               (cnt_.capacity() + cell_.capacity() + slot_.capacity() +
+                                img_.capacity()) *
+                                   sizeof(int));
+  }
 
   // Calls f(j, k) for each filed point j and integer image vector k (k[d] = 0 in non-periodic
   // dimensions) with |c_j + k L - p| < radius. The order is deterministic.
