@@ -18,7 +18,7 @@ cd "$here/bench"
       line=$("${mpi[@]}" -np "$np" "$LAMMPS_PREFIX/bin/lmp" -in in.gravity_cloud -log none \
         -var hsplugin "$HARDSPHERE_BUILD/hardsphereplugin.so" -var N "$1" -var method "$2" \
         -var ranks "$np" -var steps 3 | grep BENCH)
-      echo "| $1 | $2 | $np | $(echo "$line" | sed 's/.*seconds_per_step=//') |"
+      echo "| $1 | $2 | $np | $(echo "$line" | sed 's/.*seconds_per_evaluation=//') |"
     done
   done
 } | tee "$here/bench/out/gravity_ranks.md"
