@@ -1,0 +1,80 @@
+// The moving-point cell grid of the collision engine against a brute-force search over all
+// periodic images (LAMMPS-free).
+
+#include "hs_shell_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+using namespace HardSphere;
+
+namespace {
+
+using Hit = std::array<int, 4>;    // point, image vector
+
+// every (j, k) with |c_j + k L - p| < radius, k over a generous range of images
+std::set<Hit> brute(const std::vector<double> &c, const double *p, double radius, const double *L,
+                    const bool *per)
+{
+  std::set<Hit> out;
+  const int n = static_cast<int>(c.size() / 3);
+  for (int j = 0; j < n; j++)
+    for (int a = -4; a <= 4; a++)
+      for (int b = -4; b <= 4; b++)
+        for (int e = -4; e <= 4; e++) {
+          const int k[3] = {a, b, e};
+          bool ok = true;
+          double d2 = 0.0;
+          for (int q = 0; q < 3; q++) {
+            if (!per[q] && k[q] != 0) ok = false;
+            const double d = c[3 * j + q] + k[q] * L[q] - p[q];
+            d2 += d * d;
+          }
+          if (ok && d2 < radius * radius) out.insert({j, a, b, e});
+        }
+  return out;
+}
+
+}    // namespace
+
+TEST(ShellGrid, QueriesMatchBruteForceAsPointsMove)
+{
+  const double lo[3] = {-1.0, 0.0, 2.0}, hi[3] = {3.0, 5.0, 4.5};
+  const double L[3] = {4.0, 5.0, 2.5};
+  for (int mode = 0; mode < 2; mode++) {
+    const bool per[3] = {true, mode == 0, true};    // y open in the second round
+    const int n = 300;
+    std::mt19937_64 rng(3 + mode);
+    std::uniform_real_distribution<double> u(-0.3, 1.3);    // some points outside the box
+    std::vector<double> c(3 * n);
+    ShellGrid g;
+    g.build(lo, hi, per, 0.9, n);
+    for (int i = 0; i < n; i++) {
+      for (int q = 0; q < 3; q++) c[3 * i + q] = lo[q] + u(rng) * L[q];
+      g.insert(i, &c[3 * i]);
+    }
+    for (int round = 0; round < 40; round++) {
+      // move some points (insert moves a filed point), remove and re-file others
+      for (int m = 0; m < 20; m++) {
+        const int i = static_cast<int>(rng() % n);
+        for (int q = 0; q < 3; q++) c[3 * i + q] = lo[q] + u(rng) * L[q];
+        if (m % 5 == 0) g.remove(i);
+        g.insert(i, &c[3 * i]);
+      }
+      double p[3];
+      for (int q = 0; q < 3; q++) p[q] = lo[q] + u(rng) * L[q];
+      const double radius = 0.3 + 0.6 * (round % 4);    // up to wider than a cell
+      std::set<Hit> got;
+      g.query(p, radius, [&](int j, const int *k) {
+        EXPECT_TRUE(got.insert({j, k[0], k[1], k[2]}).second) << "reported twice";
+      });
+      EXPECT_EQ(got, brute(c, p, radius, L, per)) << "mode " << mode << " round " << round;
+    }
+  }
+}
