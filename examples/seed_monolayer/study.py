@@ -247,10 +247,11 @@ class Runner:
         log = open(os.path.join(d, "log.shake")).read()
         for line in log.splitlines():
             if line.startswith("SHAKE:"):
-                f = [int(float(p.split()[0])) for p in line.split(",")[1:6]]
+                f = [int(float(p.split()[0])) for p in line.split(",")[1:7]]
+                # the guards act on pair collisions and on contacts with every wall
                 res.update(collisions=f[0], plate_contacts=f[1], elastic_tc=f[2],
-                           elastic_vmin=f[3], elastic_maxevents=f[4],
-                           elastic_tc_share=f[2] / max(1, f[0] + f[1]))
+                           elastic_vmin=f[3], elastic_maxevents=f[4], wall_contacts=f[5],
+                           elastic_tc_share=f[2] / max(1, f[0] + f[5]))
         return res
 
     def speeds(self, d):
@@ -409,7 +410,7 @@ def write_markdown(out, rows):
              "last crossing of the van Hove function with its Gaussian; strings of 2 or more "
              "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
              "covered area), shaking time (s), restitution, steps to fall one diameter, "
-             "gravity (g), density (kg/m^3), TC time (s) and share of the collisions and plate contacts it made elastic, "
+             "gravity (g), density (kg/m^3), TC time (s) and share of the pair collisions and wall contacts it made elastic, "
              "grain-boundary coverage (mean, std over time), t* "
              "(s), r* (mm), strings per frame, mean string length, MSD at 1 s (mm^2), "
              "collisions, wall-clock time (s).", "",
