@@ -459,7 +459,6 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   mprev_ = mass;
   tprev_ = type;
   maskprev_ = mask;
-  isdirty_.assign(n, 0);
   pt_.assign(n, 1e300);
   pj_.assign(n, -1);
   pimg_.assign(n, 0);

@@ -249,7 +249,6 @@ class EventEngine {
   std::vector<double> rprev_, mprev_;
   std::vector<int> tprev_, maskprev_;
   std::vector<int> dirty_;
-  std::vector<char> isdirty_;
 
   // Each sphere's next event: the earliest of its shell exit, its contacts with the sources
   // and its earliest pair contact. Only that one sits in the event queue, an indexed binary heap
