@@ -7,9 +7,18 @@
 // hard-sphere collisions exactly and in time order (the pkdgrav scheme), with an optional
 // uniform acceleration taken into the drift analytically.
 //
-// Parallel scheme (for now): every rank gathers the group's spheres, sorted by atom ID, and runs
-// the same deterministic event loop; each rank keeps the result for its own atoms. Results do not
-// depend on the number of ranks. The cost of a drift is that of a serial run.
+// Parallel schemes:
+// - replicated: every rank gathers the group's spheres, sorted by atom ID, and runs the same
+//   deterministic event loop; each rank keeps the result for its own atoms. The cost of a drift
+//   is that of a serial run.
+// - domain: each rank runs the event loop on its own spheres and the ghost atoms LAMMPS gives
+//   it (their state forwarded by this fix, in their owners' unwrapped frame). After the step the
+//   owners' histories of the ghosts (every event with the state after it) are forwarded; where
+//   a ghost that met one of this rank's spheres (or whose owner says it met one) moved
+//   otherwise than its owner says, the step is replayed with every ghost following its owner's
+//   history. Each round settles at least the earliest disagreement, so the rounds end; the
+//   event arithmetic is canonical (see hs_event_engine.h), so the agreed result is the same
+//   on any number of ranks, to the last bit.
 
 #include "fix_nve_hardsphere.h"
 
@@ -21,6 +30,7 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "pair_hardsphere.h"
 #include "update.h"
 
@@ -48,8 +58,10 @@ static const char cite_hardsphere[] =
 
 FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), drift_mode(BALLISTIC), overlap_mode(OVERLAP_ERROR), vmin(0.0), tc(0.0),
-    maxevents(1000), shell(0.5), dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
-    engine(new HardSphere::EventEngine)
+    maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), dtv(0.0), dtf(0.0),
+    spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr), engine(new HardSphere::EventEngine),
+    fwd(nullptr), fwd_mode(FWD_STATE), fwd_chunk(0), rbar(0.0), reach(0.0), rounds_last(0),
+    rounds_max(0), travel_max(0.0), travel_round(0.0), rmax_group(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_hardsphere);
   gravity[0] = gravity[1] = gravity[2] = 0.0;
@@ -97,6 +109,24 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, iarg + 1, "Fix nve/hardsphere shell = {} must be > 0 and <= 100",
                    shell);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "parallel") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere parallel", error);
+      if (strcmp(arg[iarg + 1], "replicated") == 0)
+        parallel_mode = REPLICATED;
+      else if (strcmp(arg[iarg + 1], "domain") == 0)
+        parallel_mode = DOMAIN;
+      else
+        error->all(FLERR, iarg + 1,
+                   "Unknown fix nve/hardsphere parallel mode {}: use domain or replicated",
+                   arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "rounds") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere rounds", error);
+      maxrounds = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (maxrounds < 2 || maxrounds > 1000000)
+        error->all(FLERR, iarg + 1, "Fix nve/hardsphere rounds = {} must be >= 2 and <= 1000000",
+                   maxrounds);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "overlap") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere overlap", error);
       if (strcmp(arg[iarg + 1], "error") == 0)
@@ -119,7 +149,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   time_integrate = 1;
   dynamic_group_allow = 0;
   vector_flag = 1;
-  size_vector = 10;
+  size_vector = 12;
   global_freq = 1;
   extvector = 0;
   virial_global_flag = 1;
@@ -127,6 +157,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
   restart_peratom = 1;
   maxexchange = 1;
+  comm_forward = std::max(NFWD, 1 + HCHUNK * NHIST);
 
   for (double &s : step_stats) s = 0.0;
   for (double &s : totals) s = 0.0;
@@ -143,6 +174,7 @@ FixNVEHardsphere::~FixNVEHardsphere()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(lastcoll);
+  memory->destroy(fwd);
   delete engine;
 }
 
@@ -187,6 +219,33 @@ void FixNVEHardsphere::init()
   engine->set_params(p);
   engine->set_coeffs(&pair->table());
   reset_dt();
+
+  if (parallel_mode == DOMAIN) {
+    if (domain->triclinic)
+      error->all(FLERR, "Fix nve/hardsphere parallel domain needs an orthogonal box");
+    // ghost atoms far enough out that no sphere of another rank that is not a ghost here can
+    // reach one of ours within a step: twice the largest radius plus twice the travel
+    double rmax = 0.0, vmax = 0.0;
+    double *radius = atom->radius, **v = atom->v;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit) {
+        rmax = std::max(rmax, radius[i]);
+        vmax = std::max(vmax, std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]));
+      }
+    double in[2] = {rmax, vmax}, out[2];
+    MPI_Allreduce(in, out, 2, MPI_DOUBLE, MPI_MAX, world);
+    const double g = std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] +
+                               gravity[2] * gravity[2]);
+    const double travel = std::max(out[0], 4.0 * out[1] * update->dt + g * update->dt * update->dt);
+    const double need = 2.0 * out[0] + 2.0 * std::max(travel, travel_max) + neighbor->skin;
+    if (need > comm->cutghostuser) {
+      comm->cutghostuser = need;
+      if (comm->me == 0)
+        utils::logmesg(lmp, "Fix nve/hardsphere {}: ghost atoms out to {:.6g} (comm_modify "
+                            "cutoff) so that spheres of other ranks within reach of a step are "
+                            "seen\n", id, need);
+    }
+  }
 }
 
 void FixNVEHardsphere::reset_dt()
@@ -207,6 +266,19 @@ void FixNVEHardsphere::setup(int /*vflag*/)
   // each run starts its predictions afresh (so that a run continued from a restart file
   // repeats the uninterrupted one exactly)
   engine->invalidate();
+  if (parallel_mode == DOMAIN) {
+    // the shell margin from the smallest and largest radius (exact on any number of ranks)
+    double in[2] = {-1e300, -1e300}, out[2];
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit) {
+        in[0] = std::max(in[0], -atom->radius[i]);
+        in[1] = std::max(in[1], atom->radius[i]);
+      }
+    MPI_Allreduce(in, out, 2, MPI_DOUBLE, MPI_MAX, world);
+    rbar = out[1] > -1e300 ? 0.5 * (out[1] - out[0]) : 0.0;
+    rmax_group = std::max(out[1], 0.0);
+    check_reach(true);
+  }
   check_overlaps();
 }
 
@@ -312,6 +384,19 @@ void FixNVEHardsphere::scatter()
   const int nlocal = atom->nlocal;
   int *mask = atom->mask;
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  if (parallel_mode == DOMAIN) {
+    for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) {
+      const int i = eng_atom[e];
+      if (i >= nlocal) break;    // owned spheres come first
+      for (int d = 0; d < 3; d++) {
+        x[i][d] = engine->x[3 * e + d];
+        v[i][d] = engine->v[3 * e + d];
+        if (spin) omega[i][d] = engine->w[3 * e + d];
+      }
+      lastcoll[i] = engine->last_collision[e];
+    }
+    return;
+  }
   int m = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -325,42 +410,409 @@ void FixNVEHardsphere::scatter()
   }
 }
 
+/* ----------------------------------------------------------------------
+   domain mode: this rank's spheres and its ghost atoms
+------------------------------------------------------------------------- */
+
+void FixNVEHardsphere::gather_local()
+{
+  const int nlocal = atom->nlocal;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  for (int i = 0; i < nlocal; i++) {
+    double *f = fwd[i];
+    for (int d = 0; d < 3; d++) {
+      f[d] = x[i][d];
+      f[3 + d] = 0.0;
+      f[6 + d] = v[i][d];
+      f[9 + d] = omega ? omega[i][d] : 0.0;
+    }
+    f[12] = lastcoll[i];
+  }
+  fwd_mode = FWD_STATE;
+  comm->forward_comm(this, NFWD);
+
+  const int nall = nlocal + atom->nghost;
+  int *mask = atom->mask;
+  eng_atom.clear();
+  atom_eng.assign(nall, -1);
+  owned_tags.clear();
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) {
+      atom_eng[i] = static_cast<int>(eng_atom.size());
+      eng_atom.push_back(i);
+      owned_tags.push_back(atom->tag[i]);
+    }
+  for (int i = nlocal; i < nall; i++)
+    if (mask[i] & groupbit) {
+      atom_eng[i] = static_cast<int>(eng_atom.size());
+      eng_atom.push_back(i);
+    }
+  std::sort(owned_tags.begin(), owned_tags.end());
+  for (int d = 0; d < 3; d++) {
+    own_lo[d] = 1e300;
+    own_hi[d] = -1e300;
+  }
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit)
+      for (int d = 0; d < 3; d++) {
+        own_lo[d] = std::min(own_lo[d], x[i][d]);
+        own_hi[d] = std::max(own_hi[d], x[i][d]);
+      }
+  const int n = static_cast<int>(eng_atom.size());
+  engine->resize(n);
+  for (int e = 0; e < n; e++) {
+    const int i = eng_atom[e];
+    const double *f = fwd[i];
+    engine->tag[e] = atom->tag[i];
+    engine->type[e] = atom->type[i];
+    for (int d = 0; d < 3; d++) {
+      engine->x[3 * e + d] = f[d];
+      engine->image[3 * e + d] = static_cast<int>(f[3 + d]);
+      engine->v[3 * e + d] = f[6 + d];
+      engine->w[3 * e + d] = f[9 + d];
+    }
+    engine->radius[e] = atom->radius[i];
+    engine->mass[e] = atom->rmass[i];
+    engine->last_collision[e] = f[12];
+    engine->mask[e] = mask[i];
+    engine->owned[e] = i < nlocal ? 1 : 0;
+  }
+  double lo[3], hi[3], len[3];
+  bool per[3] = {false, false, false};
+  for (int d = 0; d < 3; d++) {
+    lo[d] = domain->boxlo[d];
+    hi[d] = domain->boxhi[d];
+    len[d] = domain->periodicity[d] ? domain->prd[d] : 0.0;
+  }
+  engine->set_box(lo, hi, per);
+  engine->set_local(true, len);
+  engine->set_mean_radius(rbar);
+  x0 = engine->x;
+  v0 = engine->v;
+  w0 = engine->w;
+  lc0 = engine->last_collision;
+}
+
+static void pack_event(const HardSphere::EventEngine::HistoryEvent &e, double *b)
+{
+  b[0] = e.t;
+  for (int d = 0; d < 3; d++) {
+    b[1 + d] = e.x[d];
+    b[4 + d] = e.v[d];
+    b[7 + d] = e.w[d];
+    b[11 + d] = e.pimg[d];
+  }
+  b[10] = static_cast<double>(e.partner);
+}
+
+static HardSphere::EventEngine::HistoryEvent unpack_event(const double *b)
+{
+  HardSphere::EventEngine::HistoryEvent e;
+  e.t = b[0];
+  for (int d = 0; d < 3; d++) {
+    e.x[d] = b[1 + d];
+    e.v[d] = b[4 + d];
+    e.w[d] = b[7 + d];
+    e.pimg[d] = static_cast<int>(b[11 + d]);
+  }
+  e.partner = static_cast<int64_t>(b[10]);
+  return e;
+}
+
+int FixNVEHardsphere::pack_forward_comm(int n, int *list, double *buf, int pbc_flag, int *pbc)
+{
+  int m = 0;
+  if (fwd_mode == FWD_STATE) {
+    for (int k = 0; k < n; k++) {
+      const double *f = fwd[list[k]];
+      for (int q = 0; q < NFWD; q++) buf[m + q] = f[q];
+      if (pbc_flag)
+        for (int d = 0; d < 3; d++) buf[m + 3 + d] += pbc[d];
+      m += NFWD;
+    }
+    return m;
+  }
+  const int nlocal = atom->nlocal;
+  static const std::vector<HardSphere::EventEngine::HistoryEvent> none;
+  for (int k = 0; k < n; k++) {
+    const int j = list[k];
+    const int lo = fwd_chunk * HCHUNK;
+    if (j < nlocal) {
+      const auto &h = atom_eng[j] >= 0 ? engine->history(atom_eng[j]) : none;
+      const int cnt = static_cast<int>(h.size());
+      buf[m++] = cnt;
+      for (int q = lo; q < std::min(cnt, lo + HCHUNK); q++) {
+        pack_event(h[q], &buf[m]);
+        m += NHIST;
+      }
+    } else {
+      const std::vector<double> &h = auth[j];
+      const int cnt = static_cast<int>(h.size()) / NHIST;
+      buf[m++] = cnt;
+      for (int q = lo; q < std::min(cnt, lo + HCHUNK); q++) {
+        for (int r = 0; r < NHIST; r++) buf[m + r] = h[(size_t) NHIST * q + r];
+        m += NHIST;
+      }
+    }
+  }
+  return m;
+}
+
+void FixNVEHardsphere::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  if (fwd_mode == FWD_STATE) {
+    for (int i = first; i < first + n; i++) {
+      for (int q = 0; q < NFWD; q++) fwd[i][q] = buf[m + q];
+      m += NFWD;
+    }
+    return;
+  }
+  const int lo = fwd_chunk * HCHUNK;
+  for (int i = first; i < first + n; i++) {
+    const int cnt = static_cast<int>(buf[m++]);
+    const int mk = std::max(0, std::min(cnt, lo + HCHUNK) - lo);
+    std::vector<double> &h = auth[i];
+    if (fwd_chunk == 0) h.clear();
+    h.insert(h.end(), buf + m, buf + m + (size_t) mk * NHIST);
+    m += mk * NHIST;
+  }
+}
+
+// Every ghost gets its owner's history of this step.
+void FixNVEHardsphere::exchange_histories()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  int kmax = 0;
+  for (int e = 0; e < static_cast<int>(eng_atom.size()); e++)
+    if (engine->owned[e]) kmax = std::max(kmax, static_cast<int>(engine->history(e).size()));
+  double in[2] = {(double) kmax, own_travel()}, out[2];
+  MPI_Allreduce(in, out, 2, MPI_DOUBLE, MPI_MAX, world);
+  const int kall = static_cast<int>(out[0]);
+  travel_round = out[1];
+  if ((int) auth.size() < nall) auth.resize(nall);
+  for (int i = nlocal; i < nall; i++) auth[i].clear();
+  fwd_mode = FWD_HISTORY;
+  for (fwd_chunk = 0; fwd_chunk * HCHUNK < kall; fwd_chunk++)
+    comm->forward_comm(this, 1 + HCHUNK * NHIST);
+}
+
+// Whether every ghost that could have touched one of our spheres in this step moved as its
+// owner says. Those are the ghosts that started within 2 Rmax + 2 s of our spheres (s the
+// farthest any sphere went in the step, by the owners' histories). Why that suffices: at the
+// earliest event that any owner got wrong, its sphere's state was right and so were those of
+// its own spheres; a wrong partner can only have been a ghost within that range, whose
+// trajectory until then agreed with its owner's, which was right until then.
+bool FixNVEHardsphere::histories_agree(bool mine)
+{
+  int ok = mine ? 1 : 0;
+  const int n = static_cast<int>(eng_atom.size());
+  const double range = 2.0 * rmax_group + 2.0 * travel_round;
+  for (int e = 0; e < n && ok; e++) {
+    if (engine->owned[e]) continue;
+    const std::vector<double> &au = auth[eng_atom[e]];
+    const int na = static_cast<int>(au.size()) / NHIST;
+    bool relevant = engine->met_owned(e);
+    if (!relevant) {
+      // distance of the ghost's start (in its image) from the box of our spheres
+      double d2 = 0.0;
+      for (int d = 0; d < 3; d++) {
+        const double c = x0[3 * e + d] + engine->image[3 * e + d] * domain->prd[d];
+        const double g = std::max(0.0, std::max(own_lo[d] - c, c - own_hi[d]));
+        d2 += g * g;
+      }
+      relevant = d2 < range * range;
+    }
+    if (!relevant) continue;
+    const auto &h = engine->history(e);
+    if (static_cast<int>(h.size()) != na) {
+      ok = 0;
+      break;
+    }
+    for (int q = 0; q < na; q++)
+      if (!(h[q] == unpack_event(&au[(size_t) NHIST * q]))) {
+        ok = 0;
+        break;
+      }
+  }
+  int all = 0;
+  MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, world);
+  return all != 0;
+}
+
+void FixNVEHardsphere::set_ghost_scripts()
+{
+  std::vector<HardSphere::EventEngine::HistoryEvent> ev;
+  const int n = static_cast<int>(eng_atom.size());
+  for (int e = 0; e < n; e++) {
+    if (engine->owned[e]) continue;
+    const std::vector<double> &au = auth[eng_atom[e]];
+    const int na = static_cast<int>(au.size()) / NHIST;
+    ev.resize(na);
+    for (int q = 0; q < na; q++) ev[q] = unpack_event(&au[(size_t) NHIST * q]);
+    engine->set_script(e, ev.data(), na);
+  }
+}
+
+// How far a sphere of ours went in this step, at most (path length bound from its history).
+double FixNVEHardsphere::own_travel() const
+{
+  const double g = std::sqrt(gdrift[0] * gdrift[0] + gdrift[1] * gdrift[1] + gdrift[2] * gdrift[2]);
+  double travel = 0.0;
+  for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) {
+    if (!engine->owned[e]) continue;
+    double tp = 0.0, s = 0.0;
+    const double *vp = &v0[3 * e];
+    for (const auto &ev : engine->history(e)) {
+      const double h = ev.t - tp;
+      s += std::sqrt(vp[0] * vp[0] + vp[1] * vp[1] + vp[2] * vp[2]) * h + 0.5 * g * h * h;
+      tp = ev.t;
+      vp = ev.v;
+    }
+    const double h = dtv - tp;
+    s += std::sqrt(vp[0] * vp[0] + vp[1] * vp[1] + vp[2] * vp[2]) * h + 0.5 * g * h * h;
+    travel = std::max(travel, s);
+  }
+  return travel;
+}
+
+// One step in domain mode: rounds until the ranks agree; statistics summed over the ranks.
+void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
+{
+  gather_local();
+  const double t0 = current_time() - dtv;
+  int rounds = 0;
+  for (;;) {
+    rounds++;
+    if (rounds > 1) {
+      engine->x = x0;
+      engine->v = v0;
+      engine->w = w0;
+      engine->last_collision = lc0;
+      set_ghost_scripts();
+    }
+    st = engine->step(dtv, gdrift, t0);
+    int ab = st.aborted ? 1 : 0, aball = 0;
+    MPI_Allreduce(&ab, &aball, 1, MPI_INT, MPI_MAX, world);
+    if (aball)
+      error->all(FLERR,
+                 "Fix nve/hardsphere: more than {:.0f} events on a rank in one step at step {}: "
+                 "reduce the time step or raise vmin/tc",
+                 engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep);
+    exchange_histories();
+    // (a collision with a ghost that its owner did not see is a disagreement too)
+    if (histories_agree(st.conflicts == 0)) break;
+    if (rounds >= maxrounds)
+      error->all(FLERR,
+                 "Fix nve/hardsphere: the ranks did not agree on the events of step {} after {} "
+                 "rounds (chains of contacts across subdomain boundaries): raise rounds, reduce "
+                 "the time step, or use parallel replicated",
+                 update->ntimestep, rounds);
+  }
+  rounds_last = rounds;
+  rounds_max = std::max(rounds_max, rounds);
+
+  const double travel = travel_round;
+
+  double sums[8] = {(double) st.collisions, (double) st.source_events, st.dissipated,
+                    (double) st.vmin_hits,  (double) st.tc_hits,        (double) st.cap_hits,
+                    (double) st.expansions, (double) st.script_events};
+  double all[8];
+  MPI_Allreduce(sums, all, 8, MPI_DOUBLE, MPI_SUM, world);
+  double mx[2] = {(double) st.max_events, travel}, mxall[2];
+  MPI_Allreduce(mx, mxall, 2, MPI_DOUBLE, MPI_MAX, world);
+  st.collisions = (int64_t) all[0];
+  st.source_events = (int64_t) all[1];
+  st.dissipated = all[2];
+  st.vmin_hits = (int64_t) all[3];
+  st.tc_hits = (int64_t) all[4];
+  st.cap_hits = (int64_t) all[5];
+  st.expansions = (int64_t) all[6];
+  st.script_events = (int64_t) all[7];
+  st.max_events = (int) mxall[0];
+  travel_max = std::max(travel_max, mxall[1]);
+  check_reach(false);
+}
+
+// Ghost atoms must reach twice the largest radius plus twice the farthest travel in a step.
+void FixNVEHardsphere::check_reach(bool at_setup)
+{
+  const double r = rmax_group;
+  double cut = 1e300;
+  const int dims = domain->dimension;
+  for (int d = 0; d < dims; d++) cut = std::min(cut, comm->cutghost[d]);
+  reach = cut - neighbor->skin;
+  const double need = 2.0 * r + 2.0 * travel_max;
+  if (need > reach)
+    error->all(FLERR,
+               "Fix nve/hardsphere parallel domain: {} spheres of other ranks may be missed: "
+               "ghost atoms reach {:.6g} beyond the skin but twice the largest radius plus "
+               "twice the farthest travel in a step is {:.6g}; use comm_modify cutoff {:.6g} or "
+               "more, or a shorter time step",
+               at_setup ? "at setup," : fmt::format("at step {},", update->ntimestep), reach,
+               need, need + neighbor->skin);
+}
+
 void FixNVEHardsphere::check_overlaps()
 {
   if (overlap_mode == OVERLAP_IGNORE) return;
-  gather();
+  const bool dom = parallel_mode == DOMAIN;
+  if (dom)
+    gather_local();
+  else
+    gather();
+  // atom ID and position of the sphere at engine index s (domain mode: a rank's own spheres)
+  auto tag = [&](int s) -> tagint {
+    return dom ? engine->tag[s] : (tagint) recvbuf[(size_t) NPACK * order[s]];
+  };
+  auto pos = [&](int s, int d) {
+    return dom ? engine->x[3 * s + d] + engine->image[3 * s + d] * domain->prd[d]
+               : recvbuf[(size_t) NPACK * order[s] + 2 + d];
+  };
+  // in domain mode every rank reports what it found and all stop together
+  auto report = [&](const std::string &msg, bool found) {
+    int f = found ? 1 : 0, any = f;
+    if (dom) MPI_Allreduce(&f, &any, 1, MPI_INT, MPI_MAX, world);
+    if (!any) return;
+    if (overlap_mode == OVERLAP_ERROR) {
+      if (dom) {
+        if (found) error->warning(FLERR, msg);
+        error->all(FLERR, "Fix nve/hardsphere found overlaps at step {} (see the warnings)",
+                   update->ntimestep);
+      }
+      error->all(FLERR, msg);
+    }
+    if (found && (dom || comm->me == 0)) error->warning(FLERR, msg);
+  };
+
   // spheres behind or inside walls
   auto pen = engine->find_penetrations(1e-9, current_time(), 5);
-  if (!pen.empty()) {
-    std::string msg =
-        fmt::format("Fix nve/hardsphere found spheres behind walls at step {}:", update->ntimestep);
-    for (const auto &p : pen) {
-      const double *b = &recvbuf[(size_t) NPACK * order[p.i]];
-      msg += fmt::format(" atom {} ({:.8g} {:.8g} {:.8g}) is behind fix {} by {:.3g};",
-                         (tagint) b[0], b[2], b[3], b[4], source_names[p.source], p.depth);
-    }
-    if (pen.size() >= 5) msg += " (first 5 shown)";
-    msg += " Move the atoms or the walls, or use 'overlap warn' or 'overlap ignore'";
-    if (overlap_mode == OVERLAP_ERROR) error->all(FLERR, msg);
-    if (comm->me == 0) error->warning(FLERR, msg);
+  if (dom) {
+    std::vector<HardSphere::EventEngine::Penetration> mine;
+    for (const auto &p : pen)
+      if (engine->owned[p.i]) mine.push_back(p);
+    pen = mine;
   }
-  auto ov = engine->find_overlaps(1e-10, 5);
-  if (ov.empty()) return;
   std::string msg =
-      fmt::format("Fix nve/hardsphere found overlapping spheres at step {}:", update->ntimestep);
-  for (const auto &o : ov) {
-    const double *bi = &recvbuf[(size_t) NPACK * order[o.i]];
-    const double *bj = &recvbuf[(size_t) NPACK * order[o.j]];
+      fmt::format("Fix nve/hardsphere found spheres behind walls at step {}:", update->ntimestep);
+  for (const auto &p : pen)
+    msg += fmt::format(" atom {} ({:.8g} {:.8g} {:.8g}) is behind fix {} by {:.3g};", tag(p.i),
+                       pos(p.i, 0), pos(p.i, 1), pos(p.i, 2), source_names[p.source], p.depth);
+  if (pen.size() >= 5) msg += " (first 5 shown)";
+  msg += " Move the atoms or the walls, or use 'overlap warn' or 'overlap ignore'";
+  report(msg, !pen.empty());
+
+  auto ov = engine->find_overlaps(1e-10, 5);
+  msg = fmt::format("Fix nve/hardsphere found overlapping spheres at step {}:", update->ntimestep);
+  for (const auto &o : ov)
     msg += fmt::format(" atoms {} ({:.6g} {:.6g} {:.6g}) and {} ({:.6g} {:.6g} {:.6g}) overlap by "
                        "{:.3g};",
-                       (tagint) bi[0], bi[2], bi[3], bi[4], (tagint) bj[0], bj[2], bj[3], bj[4],
-                       o.depth);
-  }
+                       tag(o.i), pos(o.i, 0), pos(o.i, 1), pos(o.i, 2), tag(o.j), pos(o.j, 0),
+                       pos(o.j, 1), pos(o.j, 2), o.depth);
   if (ov.size() >= 5) msg += " (first 5 shown)";
   msg += " Use 'overlap warn' or 'overlap ignore' to let approaching overlapping pairs collide "
          "at once and receding ones separate";
-  if (overlap_mode == OVERLAP_ERROR) error->all(FLERR, msg);
-  if (comm->me == 0) error->warning(FLERR, msg);
+  report(msg, !ov.empty());
 }
 
 /* ---------------------------------------------------------------------- */
@@ -395,12 +847,17 @@ void FixNVEHardsphere::initial_integrate(int vflag)
 {
   kick();
 
+  HardSphere::StepStats st;
+  if (parallel_mode == DOMAIN) {
+    domain_step(st);
+    scatter();
+  } else {
   // drift with collisions; predictions are kept from step to step and started afresh every
   // REFRESH steps (bounding the engine's internal clock) and after every restart file written
   if (update->ntimestep % REFRESH == 0) engine->invalidate();
   gather();
   // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
-  HardSphere::StepStats st = engine->step(dtv, gdrift, current_time() - dtv);
+  st = engine->step(dtv, gdrift, current_time() - dtv);
   if (st.aborted) {
     const int s = st.max_events_index;
     error->all(FLERR,
@@ -412,6 +869,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
                s >= 0 ? engine->x[3 * s + 2] : 0.0, s >= 0 ? engine->events[s] : 0);
   }
   scatter();
+  }
 
   step_stats[0] = st.collisions;
   step_stats[1] = st.source_events;
@@ -428,12 +886,14 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   if (st.cap_hits > 0 && nwarn < NWARN_MAX && comm->me == 0) {
     const int s = st.max_events_index;
     nwarn++;
+    std::string where;
+    if (s >= 0)
+      where = fmt::format(" near {:.6g} {:.6g} {:.6g}", engine->x[3 * s], engine->x[3 * s + 1],
+                          engine->x[3 * s + 2]);
     error->warning(FLERR,
                    "Fix nve/hardsphere: {} collisions made elastic at step {} because "
-                   "spheres reached maxevents = {} (the busiest had {} events near {:.6g} "
-                   "{:.6g} {:.6g}){}",
-                   st.cap_hits, update->ntimestep, maxevents, st.max_events, engine->x[3 * s],
-                   engine->x[3 * s + 1], engine->x[3 * s + 2],
+                   "spheres reached maxevents = {} (the busiest had {} events{}){}",
+                   st.cap_hits, update->ntimestep, maxevents, st.max_events, where,
                    nwarn == NWARN_MAX ? "; further warnings suppressed" : "");
   }
 
@@ -453,14 +913,17 @@ void FixNVEHardsphere::final_integrate()
 /* ----------------------------------------------------------------------
    1 collisions this step, 2 total collisions, 3 wall events this step, 4 total wall events,
    5 max events of one sphere this step, 6 energy dissipated this step, 7 total dissipated,
-   8 vmin activations, 9 TC activations, 10 maxevents activations (totals)
+   8 vmin activations, 9 TC activations, 10 maxevents activations (totals),
+   11 rounds of the last step (parallel domain), 12 most rounds of one step
 ------------------------------------------------------------------------- */
 
 double FixNVEHardsphere::compute_vector(int n)
 {
-  const double values[10] = {step_stats[0], totals[0], step_stats[1], totals[1], step_stats[2],
-                             step_stats[3], totals[2], totals[3],     totals[4], totals[5]};
-  return (n >= 0 && n < 10) ? values[n] : 0.0;
+  const double values[12] = {step_stats[0], totals[0], step_stats[1], totals[1],
+                             step_stats[2], step_stats[3], totals[2], totals[3],
+                             totals[4],     totals[5],     (double) rounds_last,
+                             (double) rounds_max};
+  return (n >= 0 && n < 12) ? values[n] : 0.0;
 }
 
 void FixNVEHardsphere::add_source(HardSphere::EventSource *s, const std::string &name)
@@ -489,6 +952,8 @@ const std::vector<int> &FixNVEHardsphere::engine_mask() const
 
 tagint FixNVEHardsphere::tag_of(int s) const
 {
+  if (parallel_mode == DOMAIN)
+    return (s >= 0 && s < static_cast<int>(engine->tag.size())) ? engine->tag[s] : -1;
   if (s < 0 || s >= static_cast<int>(order.size())) return -1;
   return static_cast<tagint>(recvbuf[(size_t) NPACK * order[s]]);
 }
@@ -516,6 +981,7 @@ void FixNVEHardsphere::restart(char *buf)
 void FixNVEHardsphere::grow_arrays(int nmax)
 {
   memory->grow(lastcoll, nmax, "nve/hardsphere:lastcoll");
+  memory->grow(fwd, nmax, NFWD, "nve/hardsphere:fwd");
 }
 
 void FixNVEHardsphere::copy_arrays(int i, int j, int /*delflag*/)

@@ -20,6 +20,7 @@ FixStyle(nve/hardsphere,FixNVEHardsphere);
 namespace HardSphere {
 class EventEngine;
 class EventSource;
+struct StepStats;
 }    // namespace HardSphere
 
 namespace LAMMPS_NS {
@@ -49,6 +50,8 @@ class FixNVEHardsphere : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
   double memory_usage() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
 
   // for wall fixes: register an event source for the next drifts
   void add_source(HardSphere::EventSource *, const std::string &name);
@@ -59,15 +62,21 @@ class FixNVEHardsphere : public Fix {
   tagint tag_of(int s) const;
   // the drift acceleration (zero in linear drift mode) and the absolute time of this step
   const double *drift_gravity() const { return gdrift; }
+  // whether each rank resolves only its own spheres' events (their tallies must be summed)
+  bool decomposed() const { return parallel_mode == DOMAIN; }
 
  protected:
   enum { LINEAR, BALLISTIC };
+  enum { REPLICATED, DOMAIN };
+  enum { FWD_STATE, FWD_HISTORY };
   enum { OVERLAP_ERROR, OVERLAP_WARN, OVERLAP_IGNORE };
   int drift_mode, overlap_mode;
   double gravity[3], gdrift[3];
   double vmin, tc;
   int maxevents;
   double shell;    // neighbour-shell margin in mean radii
+  int parallel_mode;
+  int maxrounds;    // domain mode: most replay rounds of one step
   static constexpr int REFRESH = 1000;    // steps between fresh starts of the predictions
   double dtv, dtf;
   bool spin;
@@ -85,12 +94,37 @@ class FixNVEHardsphere : public Fix {
   static constexpr int NTOTALS = 7;
   double totals[NTOTALS];    // collisions, source events, dissipated, vmin, tc, cap, expansions
 
+  // domain mode
+  static constexpr int NFWD = 13;      // raw x3, image3, v3, omega3, last collision
+  static constexpr int HCHUNK = 4;     // history events per atom in one forward communication
+  static constexpr int NHIST = 14;     // t, x3, v3, w3, partner, image3
+  double **fwd;                        // per atom (owned and ghost): forwarded state
+  int fwd_mode, fwd_chunk;
+  double rbar;                         // (smallest + largest radius) / 2 of the group
+  double reach;                        // ghost atoms present out to this distance
+  std::vector<int> eng_atom;           // engine index -> local atom index
+  std::vector<int> atom_eng;           // local atom index -> engine index (-1 none)
+  std::vector<tagint> owned_tags;      // sorted
+  std::vector<double> x0, v0, w0, lc0;    // the engine's input at the start of the step
+  std::vector<std::vector<double>> auth;  // per ghost atom: its owner's history (packed)
+  int rounds_last, rounds_max;
+  double travel_max, travel_round;
+  double own_lo[3], own_hi[3];    // box of this rank's spheres at the step start
+  double rmax_group;    // largest radius in the group
+
   // gather buffers
   std::vector<int> counts, displs, order, slot_of;
   std::vector<tagint> engine_tags;    // atom IDs in engine order at the last gather
   std::vector<double> sendbuf, recvbuf;
 
   void kick();
+  void gather_local();
+  void exchange_histories();
+  bool histories_agree(bool mine);
+  void set_ghost_scripts();
+  void domain_step(HardSphere::StepStats &);
+  void check_reach(bool at_setup);
+  double own_travel() const;
   void gather();
   void scatter();
   void check_overlaps();

@@ -411,8 +411,39 @@ void FixWallHardsphere::init()
    after the drift: report spheres found behind a surface
 ------------------------------------------------------------------------- */
 
+void FixWallHardsphere::setup(int)
+{
+  hits_start = wall->hits_total;
+  impulse_start = wall->impulse_total;
+}
+
 void FixWallHardsphere::post_integrate()
 {
+  // parallel domain: each rank tallied its own spheres' contacts in the step's last round;
+  // the totals are the sums over the ranks
+  auto *nvef = attached.empty() ? nullptr
+                                : dynamic_cast<FixNVEHardsphere *>(modify->get_fix_by_id(attached[0]));
+  if (nvef && nvef->decomposed() && !wall->hits_step.empty()) {
+    const int ns = static_cast<int>(wall->hits_step.size());
+    std::vector<double> in(4 * ns), out(4 * ns);
+    for (int i = 0; i < ns; i++) {
+      in[i] = wall->hits_step[i];
+      for (int k = 0; k < 3; k++) in[ns + 3 * i + k] = wall->impulse_step[3 * i + k];
+    }
+    MPI_Allreduce(in.data(), out.data(), 4 * ns, MPI_DOUBLE, MPI_SUM, world);
+    if ((int) hits_start.size() != ns) {
+      hits_start.assign(ns, 0.0);
+      impulse_start.assign(3 * ns, 0.0);
+    }
+    for (int i = 0; i < ns; i++) {
+      wall->hits_step[i] = out[i];
+      wall->hits_total[i] = hits_start[i] += out[i];
+      for (int k = 0; k < 3; k++) {
+        wall->impulse_step[3 * i + k] = out[ns + 3 * i + k];
+        wall->impulse_total[3 * i + k] = impulse_start[3 * i + k] += out[ns + 3 * i + k];
+      }
+    }
+  }
   if (wall->violations.empty()) return;
   auto *nve = dynamic_cast<FixNVEHardsphere *>(modify->get_fix_by_id(attached[0]));
   if (nwarn < NWARN_MAX && comm->me == 0) {

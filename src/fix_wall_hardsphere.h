@@ -31,6 +31,7 @@ class FixWallHardsphere : public Fix {
 
   int setmask() override;
   void init() override;
+  void setup(int) override;
   void post_integrate() override;
   double compute_vector(int) override;
   double compute_array(int, int) override;
@@ -38,6 +39,7 @@ class FixWallHardsphere : public Fix {
   void restart(char *) override;
 
  protected:
+  std::vector<double> hits_start, impulse_start;    // totals at the start of the step
   HardSphere::Wall *wall;
   std::vector<std::string> attached;    // IDs of the fix nve/hardsphere instances it joined
   int nwarn;

@@ -24,9 +24,21 @@ bool CoeffTable::any_rough() const
   return false;
 }
 
+bool EventEngine::HistoryEvent::operator==(const HistoryEvent &o) const
+{
+  if (t != o.t || partner != o.partner) return false;
+  for (int d = 0; d < 3; d++)
+    if (x[d] != o.x[d] || v[d] != o.v[d] || w[d] != o.w[d] || pimg[d] != o.pimg[d]) return false;
+  return true;
+}
+
 void EventEngine::resize(int nnew)
 {
   if (nnew != n) fresh_ = true;
+  const int nold = static_cast<int>(tag.size());
+  tag.resize(nnew);
+  for (int i = nold; i < nnew; i++) tag[i] = i;
+  image.resize(3 * static_cast<size_t>(nnew), 0);
   n = nnew;
   x.resize(3 * n);
   v.resize(3 * n);
@@ -47,6 +59,29 @@ void EventEngine::set_box(const double *lo, const double *hi, const bool *period
     hi_[d] = hi[d];
     periodic_[d] = periodic[d];
   }
+}
+
+void EventEngine::set_local(bool on, const double *len)
+{
+  if (on != local_) fresh_ = true;
+  local_ = on;
+  for (int d = 0; d < 3; d++) plen_[d] = on && len ? len[d] : 0.0;
+}
+
+void EventEngine::set_script(int i, const HistoryEvent *ev, int nev)
+{
+  if (scripted_.size() != static_cast<size_t>(n)) {
+    scripted_.assign(n, 0);
+    script_.resize(n);
+  }
+  scripted_[i] = 1;
+  script_[i].assign(ev, ev + nev);
+}
+
+void EventEngine::clear_scripts()
+{
+  scripted_.clear();
+  for (auto &s : script_) s.clear();
 }
 
 double EventEngine::mean_neighbours() const
@@ -124,6 +159,13 @@ void EventEngine::update_key(int i)
       t = sti[s];
       kind = s;
     }
+  if (!scripted_.empty() && scripted_[i]) {
+    const double ts = script_time(i);
+    if (ts < t) {
+      t = ts;
+      kind = SCRIPT;
+    }
+  }
   const double old = key_[i];
   key_[i] = t;
   kind_[i] = kind;
@@ -143,7 +185,8 @@ void EventEngine::offset(int64_t img, double *off) const
   }
   int k[3];
   unpack_image(img, k);
-  for (int d = 0; d < 3; d++) off[d] = k[d] ? k[d] * len_[d] : 0.0;
+  const double *len = local_ ? plen_ : len_;
+  for (int d = 0; d < 3; d++) off[d] = k[d] ? k[d] * len[d] : 0.0;
 }
 
 void EventEngine::advance(int i, double t)
@@ -160,22 +203,27 @@ void EventEngine::advance(int i, double t)
 // Add sphere i to the lists of every sphere whose shell overlaps its own (and they to its).
 void EventEngine::link(int i)
 {
-  const double *ci = &c_[3 * i];
+  double ci[3];
+  for (int q = 0; q < 3; q++) ci[q] = c_[3 * i + q] + soff_[3 * i + q];
   const double ri = radius[i];
   grid_.query(ci, ri + rmax_ + 2.0 * delta_, [&](int j, const int *k) {
     if (j == i) return;
     const double s = ri + radius[j] + 2.0 * delta_;
     double d[3];
-    for (int q = 0; q < 3; q++) d[q] = c_[3 * j + q] + k[q] * len_[q] - ci[q];
+    for (int q = 0; q < 3; q++)
+      d[q] = c_[3 * j + q] + soff_[3 * j + q] + k[q] * len_[q] - ci[q];
     if (dot3(d, d) >= s * s) return;
-    const int mk[3] = {-k[0], -k[1], -k[2]};
-    nb_[i].push_back({j, pack_image(k)});
+    int kk[3] = {k[0], k[1], k[2]};
+    if (local_)
+      for (int q = 0; q < 3; q++) kk[q] = image[3 * j + q] - image[3 * i + q];
+    const int mk[3] = {-kk[0], -kk[1], -kk[2]};
+    nb_[i].push_back({j, pack_image(kk)});
     nb_[j].push_back({i, pack_image(mk)});
   });
 }
 
-// Sphere i gets a new shell about its current position (state at its local time).
-void EventEngine::rebuild(int i, StepStats &st)
+// Sphere i gets a new shell about its position at time t (its anchor stays where it is).
+void EventEngine::rebuild(int i, double t, StepStats &st)
 {
   for (const Neighbour &e : nb_[i]) {
     std::vector<Neighbour> &l = nb_[e.j];
@@ -188,8 +236,11 @@ void EventEngine::rebuild(int i, StepStats &st)
       }
   }
   nb_[i].clear();
-  for (int d = 0; d < 3; d++) c_[3 * i + d] = sp_[i].x[d];
-  grid_.insert(i, &c_[3 * i]);
+  double vl[3];
+  state_at(i, t, &c_[3 * i], vl);
+  double cs[3];
+  for (int d = 0; d < 3; d++) cs[d] = c_[3 * i + d] + soff_[3 * i + d];
+  grid_.insert(i, cs);
   link(i);
   st.expansions++;
 }
@@ -223,27 +274,42 @@ void EventEngine::predict_shell(int i, double t)
   sp_[i].texit = den > 0.0 ? t + 2.0 * rem / den : 1e300;
 }
 
+// Contact time of the pair (a, b), b in image img_ab relative to a, a first in the canonical
+// order; computed from the later of the two anchors, so that it does not depend on when it is
+// asked. Negative if none.
+double EventEngine::pair_time(int a, int b, int64_t img_ab, double sigma) const
+{
+  const double t = std::max(sp_[a].t, sp_[b].t);
+  double xa[3], va[3], xb[3], vb[3], off[3];
+  state_at(a, t, xa, va);
+  state_at(b, t, xb, vb);
+  offset(img_ab, off);
+  const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
+  const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
+  // receding pairs (the common case) need no root
+  if (dot3(dx, dv) >= 0.0 && dot3(dx, dx) >= sigma * sigma) return -1.0;
+  const double dt = pair_contact_time(dx, dv, sigma);
+  return dt < 0.0 ? -1.0 : t + dt;
+}
+
 void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
 {
   double best = 1e300;
   int bj = -1;
   int64_t bimg = 0;
-  double xa[3], va[3];
-  state_at(i, t, xa, va);
   const double ri = radius[i], ti = sp_[i].texit;
+  const bool si = scripted(i);
+  if (!voided(i))
   for (const Neighbour &e : nb_[i]) {
     if (e.j == skip && e.img == skip_img) continue;
     const int j = e.j;
-    double xb[3], vb[3], off[3];
-    state_at(j, t, xb, vb);
-    offset(e.img, off);
-    const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
-    const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
-    // receding pairs (the common case) need no root
-    if (dot3(dx, dv) >= 0.0 && dot3(dx, dx) >= (ri + radius[j]) * (ri + radius[j])) continue;
-    const double dt = pair_contact_time(dx, dv, ri + radius[j]);
-    if (dt < 0.0) continue;
-    double tc = t + dt;
+    if (si && scripted_[j]) continue;    // both follow their owners' histories
+    if (voided(j)) continue;
+    const double sigma = ri + radius[j];
+    double tc = first(i, j) ? pair_time(i, j, e.img, sigma)
+                            : pair_time(j, i, negate_image(e.img), sigma);
+    if (tc < 0.0) continue;
+    tc = std::max(tc, t);    // overlapping and approaching now
     if (tc >= ti || tc >= sp_[j].texit) tc = 1e300;
     if (tc < best || (tc == best && bj >= 0 && j < bj)) {
       best = tc;
@@ -262,6 +328,7 @@ void EventEngine::predict_source(int i, int s, double t)
   double &ts = st_[static_cast<size_t>(i) * ns_ + s];
   int &which = swhich_[static_cast<size_t>(i) * ns_ + s];
   ts = 1e300;
+  if (scripted(i)) return;    // its wall contacts are in its script
   const double hz = std::min(sp_[i].texit, t + params_.source_horizon * T_);
   if (!(hz > t)) return;    // the shell exit at t predicts again
   double xl[3], vl[3];
@@ -290,55 +357,104 @@ void EventEngine::predict(int i, double t, int skip, int64_t skip_img)
    events
 ------------------------------------------------------------------------- */
 
+void EventEngine::record(int i, double t, int64_t partner, int64_t img)
+{
+  if (!local_) return;
+  HistoryEvent e;
+  e.t = t;
+  for (int d = 0; d < 3; d++) {
+    e.x[d] = sp_[i].x[d];
+    e.v[d] = sp_[i].v[d];
+    e.w[d] = w[3 * i + d];
+  }
+  e.partner = partner;
+  unpack_image(img, e.pimg);
+  hist_[i].push_back(e);
+}
+
+// The scripted sphere i takes the state of its next script event.
+void EventEngine::follow_script(int i, StepStats &st)
+{
+  const HistoryEvent &e = script_[i][spos_[i]++];
+  for (int d = 0; d < 3; d++) {
+    sp_[i].x[d] = e.x[d];
+    sp_[i].v[d] = e.v[d];
+    w[3 * i + d] = e.w[d];
+  }
+  sp_[i].t = e.t;
+  last_collision[i] = epoch_ + e.t;
+  count_[i]++;
+  events[i]++;
+  hist_[i].push_back(e);
+  st.script_events++;
+}
+
+// If the scripted sphere i's next event is this collision (same time, partner and image), it
+// takes it now.
+bool EventEngine::consume_script(int i, double t, int64_t partner, int64_t img, StepStats &st)
+{
+  if (script_time(i) != t) return false;
+  const HistoryEvent &e = script_[i][spos_[i]];
+  int k[3];
+  unpack_image(img, k);
+  if (e.partner != partner || e.pimg[0] != k[0] || e.pimg[1] != k[1] || e.pimg[2] != k[2])
+    return false;
+  follow_script(i, st);
+  return true;
+}
+
 void EventEngine::collide(int i, StepStats &st)
 {
-  const int j = pj_[i];
-  const int64_t img = pimg_[i];
   const double t = key_[i];
-  advance(i, t);
-  advance(j, t);
-  double off[3];
+  // the canonical order: a before b, b in image img relative to a
+  int a = i, b = pj_[i];
+  int64_t img = pimg_[i];
+  if (!first(a, b)) {
+    std::swap(a, b);
+    img = negate_image(img);
+  }
+  const bool sa = scripted(a), sb = scripted(b);
+  double xa[3], va[3], xb[3], vb[3], wa[3], wb[3], off[3];
+  state_at(a, t, xa, va);
+  state_at(b, t, xb, vb);
+  for (int d = 0; d < 3; d++) {
+    wa[d] = w[3 * a + d];
+    wb[d] = w[3 * b + d];
+  }
   offset(img, off);
-  double *xi = sp_[i].x, *xj = sp_[j].x;
-  const double dx[3] = {xj[0] + off[0] - xi[0], xj[1] + off[1] - xi[1], xj[2] + off[2] - xi[2]};
+  const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
   const double dist = std::sqrt(dot3(dx, dx));
   const double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
-  double *vi = sp_[i].v, *vj = sp_[j].v;
-  const double un = (vi[0] - vj[0]) * nrm[0] + (vi[1] - vj[1]) * nrm[1] + (vi[2] - vj[2]) * nrm[2];
+  const double un = (va[0] - vb[0]) * nrm[0] + (va[1] - vb[1]) * nrm[1] + (va[2] - vb[2]) * nrm[2];
 
-  const int ti = type[i], tj = type[j];
-  double en = coeffs_ ? coeffs_->e_n(ti, tj) : 1.0;
-  double et = (coeffs_ && params_.spin) ? coeffs_->e_t(ti, tj) : 1.0;
+  // statistics count each collision once: where a is owned (every rank in replicated mode)
+  const bool tally = !local_ || owned[a];
+  const int ta = type[a], tb = type[b];
+  double en = coeffs_ ? coeffs_->e_n(ta, tb) : 1.0;
+  double et = (coeffs_ && params_.spin) ? coeffs_->e_t(ta, tb) : 1.0;
   const double tabs = epoch_ + t;
-  if (events[i] >= params_.max_events_particle || events[j] >= params_.max_events_particle) {
+  if (events[a] >= params_.max_events_particle || events[b] >= params_.max_events_particle) {
     en = et = 1.0;
-    st.cap_hits++;
+    if (tally) st.cap_hits++;
   } else if (en != 1.0) {
     if (std::fabs(un) < params_.vmin) {
       en = 1.0;
-      st.vmin_hits++;
+      if (tally) st.vmin_hits++;
     } else if (params_.tc > 0.0 &&
-               (tabs - last_collision[i] < params_.tc || tabs - last_collision[j] < params_.tc)) {
+               (tabs - last_collision[a] < params_.tc || tabs - last_collision[b] < params_.tc)) {
       en = 1.0;
-      st.tc_hits++;
+      if (tally) st.tc_hits++;
     }
   }
   const bool spin = params_.spin && et != 1.0;
-  CollisionResult res =
-      collide_spheres(nrm, mass[i], mass[j], radius[i], radius[j], vi, vj,
-                      spin ? &w[3 * i] : nullptr, spin ? &w[3 * j] : nullptr, en, et, spin);
-  st.dissipated += res.dissipated;
-  st.collisions++;
-  last_collision[i] = last_collision[j] = tabs;
-  count_[i]++;
-  count_[j]++;
-  for (int k : {i, j})
-    if (++events[k] > st.max_events) {
-      st.max_events = events[k];
-      st.max_events_index = k;
-    }
-  if (owned[i]) {
-    // r_ij = x_i - x_j = -dx, impulse J on i
+  CollisionResult res = collide_spheres(nrm, mass[a], mass[b], radius[a], radius[b], va, vb,
+                                        spin ? wa : nullptr, spin ? wb : nullptr, en, et, spin);
+  if (tally) {
+    st.dissipated += res.dissipated;
+    st.collisions++;
+  }
+  if (owned[a]) {
+    // r_ab = x_a - x_b = -dx, impulse J on a
     const double *J = res.impulse;
     st.virial[0] -= dx[0] * J[0];
     st.virial[1] -= dx[1] * J[1];
@@ -347,18 +463,72 @@ void EventEngine::collide(int i, StepStats &st)
     st.virial[4] -= dx[0] * J[2];
     st.virial[5] -= dx[1] * J[2];
   }
+  // the spheres that move on their own take the outcome; a scripted one takes its script's
+  // event if that is this collision (its owner computed the same), else it is left alone
+  const int64_t img_ba = negate_image(img);
+  for (int k : {a, b}) {
+    const bool isa = k == a;
+    if (isa ? sa : sb) {
+      if (!consume_script(k, t, tag[isa ? b : a], isa ? img : img_ba, st)) {
+        // the owner did not see this collision: this round disagrees from here on, and a
+        // script that ignores a sphere could crush it against a wall without end; the
+        // scripted sphere is ignored for the rest of the round
+        st.conflicts++;
+        void_[k] = 1;
+      }
+      continue;
+    }
+    const double *xk = isa ? xa : xb, *vk = isa ? va : vb, *wk = isa ? wa : wb;
+    for (int d = 0; d < 3; d++) {
+      sp_[k].x[d] = xk[d];
+      sp_[k].v[d] = vk[d];
+      if (spin) w[3 * k + d] = wk[d];
+    }
+    sp_[k].t = t;
+    last_collision[k] = tabs;
+    count_[k]++;
+    if (++events[k] > st.max_events && (!local_ || owned[k])) {
+      st.max_events = events[k];
+      st.max_events_index = k;
+    }
+    record(k, t, tag[isa ? b : a], isa ? img : img_ba);
+  }
+  if (local_) {
+    if (owned[a]) met_[b] = 1;
+    if (owned[b]) met_[a] = 1;
+  }
   // the pair itself separates: it cannot meet again before one of them has another event.
   // Shells first: each pair prediction needs both spheres' exit times.
-  predict_shell(i, t);
-  predict_shell(j, t);
+  predict_shell(a, t);
+  predict_shell(b, t);
   for (int s = 0; s < ns_; s++) {
-    predict_source(i, s, t);
-    predict_source(j, s, t);
+    predict_source(a, s, t);
+    predict_source(b, s, t);
   }
-  predict_pairs(i, t, j, img);
-  predict_pairs(j, t, i, negate_image(img));
-  update_key(i);
-  update_key(j);
+  predict_pairs(a, t, b, img);
+  predict_pairs(b, t, a, img_ba);
+  update_key(a);
+  update_key(b);
+}
+
+// A scripted sphere's next script event has come up.
+void EventEngine::script_event(int i, StepStats &st)
+{
+  const double t = key_[i];
+  // a sphere that predicted its contact with i at this very time collides first (and so
+  // takes i's event if the script agrees)
+  for (const Neighbour &e : nb_[i]) {
+    const int p = e.j;
+    if (kind_[p] == PAIR && key_[p] == t && pj_[p] == i && pcount_[p] == count_[i] &&
+        pimg_[p] == negate_image(e.img) && !voided(i)) {
+      collide(p, st);
+      break;
+    }
+  }
+  if (script_time(i) == t) {
+    follow_script(i, st);
+    predict(i, t);
+  }
 }
 
 void EventEngine::collide_source(int i, int s, StepStats &st)
@@ -373,24 +543,29 @@ void EventEngine::collide_source(int i, int s, StepStats &st)
     return;
   }
   advance(i, t);
+  const bool tally = !local_ || owned[i];
   SourceContact c;
+  c.tally = tally;
   c.vmin = params_.vmin;
   c.spin = params_.spin;
   c.capped = events[i] >= params_.max_events_particle;
   c.tc_recent = params_.tc > 0.0 && epoch_ + t - last_collision[i] < params_.tc;
   const SourceResult res = sources_[s]->resolve(i, t, swhich_[k], sp_[i].x, sp_[i].v,
                                                 &w[3 * i], mass[i], radius[i], c);
-  st.dissipated += res.dissipated;
-  if (res.guard == 1) st.vmin_hits++;
-  if (res.guard == 2) st.tc_hits++;
-  if (res.guard == 3) st.cap_hits++;
+  if (tally) {
+    st.dissipated += res.dissipated;
+    if (res.guard == 1) st.vmin_hits++;
+    if (res.guard == 2) st.tc_hits++;
+    if (res.guard == 3) st.cap_hits++;
+    st.source_events++;
+  }
   last_collision[i] = epoch_ + t;
-  st.source_events++;
   count_[i]++;
-  if (++events[i] > st.max_events) {
+  if (++events[i] > st.max_events && tally) {
     st.max_events = events[i];
     st.max_events_index = i;
   }
+  record(i, t, -1 - s, ZERO_IMAGE);
   predict(i, t);
 }
 
@@ -400,7 +575,7 @@ void EventEngine::collide_source(int i, int s, StepStats &st)
 
 bool EventEngine::need_fresh(double T, const double *g, double t0) const
 {
-  if (fresh_ || sp_.size() != static_cast<size_t>(n)) return true;
+  if (fresh_ || local_ || sp_.size() != static_cast<size_t>(n)) return true;
   if (ns_ != static_cast<int>(sources_.size())) return true;
   for (int d = 0; d < 3; d++) {
     if ((g ? g[d] : 0.0) != g_[d]) return true;
@@ -433,6 +608,10 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   // state); shift_ holds the image each sphere is handed out in
   sp_.resize(n);
   shift_.assign(3 * static_cast<size_t>(n), 0);
+  soff_.assign(3 * static_cast<size_t>(n), 0.0);
+  if (local_)
+    for (int i = 0; i < n; i++)
+      for (int d = 0; d < 3; d++) soff_[3 * i + d] = image[3 * i + d] * plen_[d];
   for (int i = 0; i < n; i++) {
     for (int d = 0; d < 3; d++) {
       double c = x[3 * i + d];
@@ -480,7 +659,7 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
     rmax_ = std::max(rmax_, radius[i]);
     rsum += radius[i];
   }
-  delta_ = params_.shell * (n ? rsum / n : 0.0);
+  delta_ = params_.shell * (rbar_ > 0.0 ? rbar_ : (n ? rsum / n : 0.0));
   if (!(delta_ > 0.0)) delta_ = 1.0;    // point particles never collide: any shell will do
 
   // the grid covers the box (periodic dimensions) or the box and the spheres (others)
@@ -490,8 +669,8 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
     ghi[d] = hi_[d];
     if (!periodic_[d])
       for (int i = 0; i < n; i++) {
-        glo[d] = std::min(glo[d], sp_[i].x[d]);
-        ghi[d] = std::max(ghi[d], sp_[i].x[d]);
+        glo[d] = std::min(glo[d], sp_[i].x[d] + soff_[3 * i + d]);
+        ghi[d] = std::max(ghi[d], sp_[i].x[d] + soff_[3 * i + d]);
       }
   }
   grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), n);
@@ -501,8 +680,18 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   if (nb_.size() < static_cast<size_t>(n)) nb_.resize(n);
   for (int i = 0; i < n; i++) nb_[i].clear();
   for (int i = 0; i < n; i++) {
-    grid_.insert(i, &c_[3 * i]);
+    double cs[3];
+    for (int d = 0; d < 3; d++) cs[d] = c_[3 * i + d] + soff_[3 * i + d];
+    grid_.insert(i, cs);
     link(i);    // links i with the spheres filed before it
+  }
+  if (local_) {
+    if (hist_.size() < static_cast<size_t>(n)) hist_.resize(n);
+    for (int i = 0; i < n; i++) hist_[i].clear();
+    met_.assign(n, 0);
+    void_.assign(n, 0);
+    spos_.assign(n, 0);
+    if (!scripted_.empty() && scripted_.size() != static_cast<size_t>(n)) clear_scripts();
   }
 
   const double zero[3] = {0.0, 0.0, 0.0};
@@ -550,7 +739,7 @@ void EventEngine::rebase(double t, StepStats &st)
       advance(i, t);
     for (int d = 0; d < 3; d++) sp_[i].v[d] = vi[d];
     count_[i]++;
-    if (moved) rebuild(i, st);
+    if (moved) rebuild(i, t, st);
   }
   st.rebased += static_cast<int64_t>(dirty_.size());
   for (int i : dirty_) predict_shell(i, t);
@@ -585,7 +774,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     const double t = key_[i];
     const int kind = kind_[i];
     if (kind == PAIR) {
-      if (pcount_[i] == count_[pj_[i]])
+      if (pcount_[i] == count_[pj_[i]] && !voided(pj_[i]) && !voided(i))
         collide(i, st);
       else {
         // the partner changed: this sphere's pairs from now on
@@ -594,11 +783,13 @@ StepStats EventEngine::step(double T, const double *g, double t0)
         update_key(i);
       }
     } else if (kind == SHELL) {
-      advance(i, t);
-      count_[i]++;
-      rebuild(i, st);
+      // a new shell about where the sphere is; its trajectory (and so every prediction that
+      // others hold with it) stays as it is
+      rebuild(i, t, st);
       predict(i, t);
-    } else
+    } else if (kind == SCRIPT)
+      script_event(i, st);
+    else
       collide_source(i, kind, st);
     if (++handled > limit) {
       st.aborted = true;
@@ -619,6 +810,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   xout_ = x;
   vout_ = v;
   tend_ = tend;
+  if (local_) clear_scripts();
   return st;
 }
 
@@ -637,6 +829,11 @@ std::vector<EventEngine::Penetration> EventEngine::find_penetrations(double tol,
 std::vector<EventEngine::Overlap> EventEngine::find_overlaps(double tol, int maxreport) const
 {
   std::vector<Overlap> out;
+  // positions in one frame (local mode: each copy in its image)
+  std::vector<double> xs(x.begin(), x.begin() + 3 * static_cast<size_t>(n));
+  if (local_)
+    for (int i = 0; i < n; i++)
+      for (int d = 0; d < 3; d++) xs[3 * i + d] += image[3 * i + d] * plen_[d];
   double glo[3], ghi[3], len[3], rmax = 0.0;
   for (int i = 0; i < n; i++) rmax = std::max(rmax, radius[i]);
   for (int d = 0; d < 3; d++) {
@@ -645,20 +842,23 @@ std::vector<EventEngine::Overlap> EventEngine::find_overlaps(double tol, int max
     len[d] = periodic_[d] ? hi_[d] - lo_[d] : 0.0;
     if (!periodic_[d])
       for (int i = 0; i < n; i++) {
-        glo[d] = std::min(glo[d], x[3 * i + d]);
-        ghi[d] = std::max(ghi[d], x[3 * i + d]);
+        glo[d] = std::min(glo[d], xs[3 * i + d]);
+        ghi[d] = std::max(ghi[d], xs[3 * i + d]);
       }
   }
   ShellGrid grid;
   grid.build(glo, ghi, periodic_, 2.0 * rmax, n);
-  for (int i = 0; i < n; i++) grid.insert(i, &x[3 * i]);
+  for (int i = 0; i < n; i++) grid.insert(i, &xs[3 * i]);
   for (int i = 0; i < n && static_cast<int>(out.size()) < maxreport; i++) {
-    const double *xi = &x[3 * i];
+    if (local_ && !owned[i]) continue;    // each rank reports its own spheres' overlaps
+    const double *xi = &xs[3 * i];
     grid.query(xi, radius[i] + rmax, [&](int j, const int *k) {
-      if (j <= i || static_cast<int>(out.size()) >= maxreport) return;
+      if (j == i || (j < i && (!local_ || owned[j])) || static_cast<int>(out.size()) >= maxreport)
+        return;
+      if (tag[j] == tag[i]) return;
       const double s = radius[i] + radius[j];
       double d[3];
-      for (int q = 0; q < 3; q++) d[q] = x[3 * j + q] + k[q] * len[q] - xi[q];
+      for (int q = 0; q < 3; q++) d[q] = xs[3 * j + q] + k[q] * len[q] - xi[q];
       const double depth = s - std::sqrt(dot3(d, d));
       if (depth > tol * s) out.push_back({i, j, depth});
     });

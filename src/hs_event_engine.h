@@ -28,6 +28,20 @@
 //
 // External event sources (walls) plug in through EventSource: each predicts the next contact
 // of a sphere with it up to a horizon and resolves it; these events share the same heap.
+//
+// The arithmetic of an event depends only on the states of the spheres involved, never on when
+// or from which side the engine happened to look: a pair is always computed with the lower
+// atom ID first, from the later of the two spheres' last events (their anchors, which shell
+// exits do not move). So two engines that hold the same two spheres with the same anchors find
+// the same contact to the last bit, which is what domain decomposition builds on.
+//
+// Local mode (domain decomposition, see fix nve/hardsphere): the spheres are one rank's own
+// spheres and ghost copies of others (periodic images included, each copy with its image
+// vector); positions are the owners' unwrapped values and the engine itself is not periodic.
+// Each step records every sphere's history (its events with the states after them). A ghost
+// can instead follow a script, its owner's history from an earlier round: its trajectory
+// changes only at the script's events, and a collision of one of this rank's spheres with it
+// changes only the former (the owner computes the same collision for its own sphere).
 
 #ifndef HS_EVENT_ENGINE_H
 #define HS_EVENT_ENGINE_H
@@ -78,6 +92,8 @@ struct StepStats {
   int max_events = 0;                       // most events of one sphere in this drift
   int max_events_index = -1;                // which sphere
   bool aborted = false;                     // hard limit reached: state is not valid
+  int64_t script_events = 0;                // trajectory changes of scripted spheres
+  int64_t conflicts = 0;                    // collisions with scripted spheres their script lacks
   double dissipated = 0.0;                  // kinetic energy lost
   double virial[6] = {0, 0, 0, 0, 0, 0};    // sum over collisions of r_ij (x) J_i, owned only
 };
@@ -89,6 +105,7 @@ struct SourceContact {
   bool tc_recent = false;    // the sphere collided less than tc ago (TC model): elastic
   bool capped = false;       // the sphere reached max_events_particle: elastic
   bool spin = false;         // tangential impulses and spins are active
+  bool tally = true;         // count the contact in the source's tallies (owned spheres)
 };
 
 struct SourceResult {
@@ -144,6 +161,19 @@ class EventEngine {
   std::vector<char> owned;               // n, collisions of owned spheres tally the virial
   std::vector<int> events;               // n, events of each sphere in the last step
   std::vector<int> mask;                 // n, group bits (read by event sources)
+  std::vector<int64_t> tag;              // n, atom IDs (order of pair arithmetic); default index
+  std::vector<int> image;                // 3n, local mode: image of each copy (x + image L)
+
+  // One event of a sphere's history: its time (relative to the step start), its state right
+  // after it, and what it met: an atom ID (pair) with the image of that copy relative to this
+  // one, or -1 - source index.
+  struct HistoryEvent {
+    double t;
+    double x[3], v[3], w[3];
+    int64_t partner;
+    int pimg[3];
+    bool operator==(const HistoryEvent &o) const;
+  };
 
   void resize(int nnew);
   void set_box(const double *lo, const double *hi, const bool *periodic);
@@ -169,6 +199,29 @@ class EventEngine {
       if (sources_[k] == s) sources_.erase(sources_.begin() + k--);
     fresh_ = true;
   }
+  // Local mode on (domain decomposition) or off; len: the periodic box lengths by which images
+  // are offset (0 in non-periodic dimensions). The box passed to set_box must then be
+  // non-periodic.
+  void set_local(bool on, const double *len);
+  bool local() const { return local_; }
+  // Mean radius that sets the shell margin (0: the mean over the engine's spheres). Ranks of a
+  // decomposed run pass the global one, so that shells, and with them every event time, do not
+  // depend on which spheres a rank holds.
+  void set_mean_radius(double r)
+  {
+    if (r != rbar_) fresh_ = true;
+    rbar_ = r;
+  }
+  // Local mode: sphere i follows these events in the next step (cleared after it).
+  void set_script(int i, const HistoryEvent *ev, int nev);
+  void clear_scripts();
+  bool scripted(int i) const { return !scripted_.empty() && scripted_[i]; }
+  bool voided(int i) const { return local_ && void_[i]; }
+  // Local mode: sphere i's events in the last step (in time order)
+  const std::vector<HistoryEvent> &history(int i) const { return hist_[i]; }
+  // Local mode: whether sphere i met (had a pair event with) an owned sphere in the last step
+  bool met_owned(int i) const { return met_[i] != 0; }
+
   // Start all predictions afresh at the next step (the sphere set or order changed, a run
   // starts, anything the engine cannot see changed).
   void invalidate() { fresh_ = true; }
@@ -196,7 +249,7 @@ class EventEngine {
   double memory_bytes() const;
 
  private:
-  enum { PAIR = -1, SHELL = -2, NONE = -3 };
+  enum { PAIR = -1, SHELL = -2, NONE = -3, SCRIPT = -4 };
   struct Neighbour {
     int j;
     int64_t img;    // packed image vector of j relative to the owner of the list
@@ -227,6 +280,9 @@ class EventEngine {
   std::vector<EventSource *> sources_;
   double lo_[3] = {0, 0, 0}, hi_[3] = {1, 1, 1};
   bool periodic_[3] = {false, false, false};
+  bool local_ = false;
+  double plen_[3] = {0, 0, 0};    // local mode: image offsets
+  double rbar_ = 0.0;
 
   // persistent state (internal times are relative to epoch_)
   bool fresh_ = true;
@@ -241,7 +297,8 @@ class EventEngine {
     double texit;         // shell exit
   };
   std::vector<Sphere> sp_;
-  std::vector<double> c_;      // shell centres
+  std::vector<double> c_;      // shell centres (in each sphere's own frame)
+  std::vector<double> soff_;   // local mode: offset of each copy's frame (image * len)
   std::vector<int> shift_;    // per sphere: periodic image it is handed out in
   std::vector<uint32_t> count_;               // changes of each sphere's trajectory
   std::vector<std::vector<Neighbour>> nb_;
@@ -249,6 +306,11 @@ class EventEngine {
   std::vector<double> rprev_, mprev_;
   std::vector<int> tprev_, maskprev_;
   std::vector<int> dirty_;
+  // local mode
+  std::vector<std::vector<HistoryEvent>> hist_, script_;
+  std::vector<int> spos_;        // next script event of each sphere
+  std::vector<char> scripted_, met_;
+  std::vector<char> void_;       // scripted spheres in conflict: ignored for the rest of the step
 
   // Each sphere's next event: the earliest of its shell exit, its contacts with the sources
   // and its earliest pair contact. Only that one sits in the event queue, an indexed binary heap
@@ -286,7 +348,20 @@ class EventEngine {
     }
   }
   void advance(int i, double t);
-  void rebuild(int i, StepStats &st);
+  void rebuild(int i, double t, StepStats &st);
+  // canonical order of a pair: whether a comes first
+  bool first(int a, int b) const { return tag[a] < tag[b] || (tag[a] == tag[b] && a < b); }
+  double pair_time(int a, int b, int64_t img_ab, double sigma) const;
+  double script_time(int i) const
+  {
+    return (!scripted_.empty() && scripted_[i] && spos_[i] < static_cast<int>(script_[i].size()))
+        ? script_[i][spos_[i]].t
+        : 1e300;
+  }
+  void record(int i, double t, int64_t partner, int64_t img);
+  void follow_script(int i, StepStats &st);
+  bool consume_script(int i, double t, int64_t partner, int64_t img, StepStats &st);
+  void script_event(int i, StepStats &st);
   void link(int i);
   void offset(int64_t img, double *off) const;
   void predict_pairs(int i, double t, int skip, int64_t skip_img);

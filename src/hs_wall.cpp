@@ -549,11 +549,13 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
       const double k0 = dot3(v, v);
       axpy3(-push, nc, v);
       out.dissipated = 0.5 * mass * (k0 - dot3(v, v));
-      hits_step[which] += 1.0;
-      hits_total[which] += 1.0;
-      for (int k = 0; k < 3; k++) {
-        impulse_step[3 * which + k] += mass * push * nc[k];
-        impulse_total[3 * which + k] += mass * push * nc[k];
+      if (c.tally) {
+        hits_step[which] += 1.0;
+        hits_total[which] += 1.0;
+        for (int k = 0; k < 3; k++) {
+          impulse_step[3 * which + k] += mass * push * nc[k];
+          impulse_total[3 * which + k] += mass * push * nc[k];
+        }
       }
     }
     return out;
@@ -577,6 +579,7 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
   const CollisionResult res =
       collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin);
   out.dissipated = res.dissipated;
+  if (!c.tally) return out;
   hits_step[which] += 1.0;
   hits_total[which] += 1.0;
   for (int k = 0; k < 3; k++) {
