@@ -387,7 +387,7 @@ void FixNVEHardsphere::scatter()
   if (parallel_mode == DOMAIN) {
     for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) {
       const int i = eng_atom[e];
-      if (i >= nlocal) break;    // owned spheres come first
+      if (i >= nlocal) continue;    // a ghost
       for (int d = 0; d < 3; d++) {
         x[i][d] = engine->x[3 * e + d];
         v[i][d] = engine->v[3 * e + d];
@@ -438,15 +438,21 @@ void FixNVEHardsphere::gather_local()
   owned_tags.clear();
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit) {
-      atom_eng[i] = static_cast<int>(eng_atom.size());
       eng_atom.push_back(i);
       owned_tags.push_back(atom->tag[i]);
     }
   for (int i = nlocal; i < nall; i++)
-    if (mask[i] & groupbit) {
-      atom_eng[i] = static_cast<int>(eng_atom.size());
-      eng_atom.push_back(i);
-    }
+    if (mask[i] & groupbit) eng_atom.push_back(i);
+  // engine order: by atom ID, then image (so that simultaneous events are taken in the same
+  // order on every rank)
+  auto img = [&](int i, int d) { return static_cast<int>(fwd[i][3 + d]); };
+  std::sort(eng_atom.begin(), eng_atom.end(), [&](int a, int b) {
+    if (atom->tag[a] != atom->tag[b]) return atom->tag[a] < atom->tag[b];
+    for (int d = 0; d < 3; d++)
+      if (img(a, d) != img(b, d)) return img(a, d) < img(b, d);
+    return false;
+  });
+  for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) atom_eng[eng_atom[e]] = e;
   std::sort(owned_tags.begin(), owned_tags.end());
   for (int d = 0; d < 3; d++) {
     own_lo[d] = 1e300;
@@ -597,18 +603,20 @@ void FixNVEHardsphere::exchange_histories()
     comm->forward_comm(this, 1 + HCHUNK * NHIST);
 }
 
-// Whether every ghost that could have touched one of our spheres in this step moved as its
-// owner says. Those are the ghosts that started within 2 Rmax + 2 s of our spheres (s the
+// The earliest time, over all ranks, at which a ghost that could have touched one of a
+// rank's spheres in this step moved otherwise than its owner says (1e300: the ranks agree).
+// Those ghosts are the ones that started within 2 Rmax + 2 s of the rank's spheres (s the
 // farthest any sphere went in the step, by the owners' histories). Why that suffices: at the
 // earliest event that any owner got wrong, its sphere's state was right and so were those of
 // its own spheres; a wrong partner can only have been a ghost within that range, whose
-// trajectory until then agreed with its owner's, which was right until then.
-bool FixNVEHardsphere::histories_agree(bool mine)
+// trajectory until then agreed with its owner's, which was right until then. For the same
+// reason every owner's history is right up to and including the time returned.
+double FixNVEHardsphere::first_disagreement(double conflict)
 {
-  int ok = mine ? 1 : 0;
+  double first = conflict;
   const int n = static_cast<int>(eng_atom.size());
   const double range = 2.0 * rmax_group + 2.0 * travel_round;
-  for (int e = 0; e < n && ok; e++) {
+  for (int e = 0; e < n; e++) {
     if (engine->owned[e]) continue;
     const std::vector<double> &au = auth[eng_atom[e]];
     const int na = static_cast<int>(au.size()) / NHIST;
@@ -625,22 +633,22 @@ bool FixNVEHardsphere::histories_agree(bool mine)
     }
     if (!relevant) continue;
     const auto &h = engine->history(e);
-    if (static_cast<int>(h.size()) != na) {
-      ok = 0;
+    const int nh = static_cast<int>(h.size());
+    for (int q = 0; q < std::max(nh, na); q++) {
+      const double ta = q < na ? au[(size_t) NHIST * q] : 1e300;
+      const double tl = q < nh ? h[q].t : 1e300;
+      if (q < na && q < nh && h[q] == unpack_event(&au[(size_t) NHIST * q])) continue;
+      first = std::min(first, std::min(ta, tl));
       break;
     }
-    for (int q = 0; q < na; q++)
-      if (!(h[q] == unpack_event(&au[(size_t) NHIST * q]))) {
-        ok = 0;
-        break;
-      }
   }
-  int all = 0;
-  MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, world);
-  return all != 0;
+  double all = first;
+  MPI_Allreduce(&first, &all, 1, MPI_DOUBLE, MPI_MIN, world);
+  return all;
 }
 
-void FixNVEHardsphere::set_ghost_scripts()
+// Every ghost follows its owner's history up to and including time tau, then moves on its own.
+void FixNVEHardsphere::set_ghost_scripts(double tau)
 {
   std::vector<HardSphere::EventEngine::HistoryEvent> ev;
   const int n = static_cast<int>(eng_atom.size());
@@ -648,9 +656,10 @@ void FixNVEHardsphere::set_ghost_scripts()
     if (engine->owned[e]) continue;
     const std::vector<double> &au = auth[eng_atom[e]];
     const int na = static_cast<int>(au.size()) / NHIST;
-    ev.resize(na);
-    for (int q = 0; q < na; q++) ev[q] = unpack_event(&au[(size_t) NHIST * q]);
-    engine->set_script(e, ev.data(), na);
+    ev.clear();
+    for (int q = 0; q < na && au[(size_t) NHIST * q] <= tau; q++)
+      ev.push_back(unpack_event(&au[(size_t) NHIST * q]));
+    engine->set_script(e, ev.data(), static_cast<int>(ev.size()), tau);
   }
 }
 
@@ -681,7 +690,10 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
 {
   gather_local();
   const double t0 = current_time() - dtv;
+  // round 1: ghosts move on their own; later rounds: ghosts follow their owners' histories up
+  // to the earliest disagreement of the round before, and on their own after it
   int rounds = 0;
+  double tau = -1.0;
   for (;;) {
     rounds++;
     if (rounds > 1) {
@@ -689,7 +701,7 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
       engine->v = v0;
       engine->w = w0;
       engine->last_collision = lc0;
-      set_ghost_scripts();
+      set_ghost_scripts(tau);
     }
     st = engine->step(dtv, gdrift, t0);
     int ab = st.aborted ? 1 : 0, aball = 0;
@@ -701,13 +713,17 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
                  engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep);
     exchange_histories();
     // (a collision with a ghost that its owner did not see is a disagreement too)
-    if (histories_agree(st.conflicts == 0)) break;
+    const double first = first_disagreement(st.first_conflict);
+    if (first >= 1e300) break;
     if (rounds >= maxrounds)
       error->all(FLERR,
                  "Fix nve/hardsphere: the ranks did not agree on the events of step {} after {} "
-                 "rounds (chains of contacts across subdomain boundaries): raise rounds, reduce "
-                 "the time step, or use parallel replicated",
-                 update->ntimestep, rounds);
+                 "rounds (the last disagreement at {:.6g} of the step): raise rounds, reduce the "
+                 "time step, or use parallel replicated",
+                 update->ntimestep, rounds, first / dtv);
+    // settled up to tau: each round moves it later (if it does not, the ghosts follow their
+    // owners' whole histories, which settles at least one more event per round)
+    tau = first > tau ? first : 1e300;
   }
   rounds_last = rounds;
   rounds_max = std::max(rounds_max, rounds);

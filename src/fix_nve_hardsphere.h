@@ -120,8 +120,8 @@ class FixNVEHardsphere : public Fix {
   void kick();
   void gather_local();
   void exchange_histories();
-  bool histories_agree(bool mine);
-  void set_ghost_scripts();
+  double first_disagreement(double conflict);
+  void set_ghost_scripts(double tau);
   void domain_step(HardSphere::StepStats &);
   void check_reach(bool at_setup);
   double own_travel() const;

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <cstdio>
+#include <cstdlib>
 
 namespace HardSphere {
 
@@ -68,14 +70,16 @@ void EventEngine::set_local(bool on, const double *len)
   for (int d = 0; d < 3; d++) plen_[d] = on && len ? len[d] : 0.0;
 }
 
-void EventEngine::set_script(int i, const HistoryEvent *ev, int nev)
+void EventEngine::set_script(int i, const HistoryEvent *ev, int nev, double release)
 {
   if (scripted_.size() != static_cast<size_t>(n)) {
     scripted_.assign(n, 0);
     script_.resize(n);
+    release_.assign(n, 1e300);
   }
   scripted_[i] = 1;
   script_[i].assign(ev, ev + nev);
+  release_[i] = release;
 }
 
 void EventEngine::clear_scripts()
@@ -323,23 +327,33 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
   pcount_[i] = bj >= 0 ? count_[bj] : 0;
 }
 
+// Sphere i's next contact with source s from time t on. Sources are searched in windows of
+// source_horizon steps counted from the sphere's anchor (its last change of trajectory), so
+// that the contact found depends only on the trajectory, not on when it is asked; a window
+// without contact ends with a RECHECK event that searches the next one.
 void EventEngine::predict_source(int i, int s, double t)
 {
   double &ts = st_[static_cast<size_t>(i) * ns_ + s];
   int &which = swhich_[static_cast<size_t>(i) * ns_ + s];
   ts = 1e300;
   if (scripted(i)) return;    // its wall contacts are in its script
-  const double hz = std::min(sp_[i].texit, t + params_.source_horizon * T_);
-  if (!(hz > t)) return;    // the shell exit at t predicts again
+  const double a = sp_[i].t, H = params_.source_horizon * T_;
+  double k = std::floor((t - a) / H);
+  if (!(k >= 0.0)) k = 0.0;
+  double w0 = a + k * H, w1 = a + (k + 1.0) * H;
+  if (w1 <= t) {    // t lies on a window's end (round-off): the next window
+    w0 = w1;
+    w1 = a + (k + 2.0) * H;
+  }
   double xl[3], vl[3];
-  state_at(i, t, xl, vl);
+  state_at(i, w0, xl, vl);
   int w = 0;
-  const double tc = sources_[s]->predict(i, t, hz, xl, vl, radius[i], w);
-  if (tc >= t && tc < hz) {
-    ts = tc;
+  const double tc = sources_[s]->predict(i, w0, w1, xl, vl, radius[i], w);
+  if (tc >= w0 && tc < w1) {
+    ts = std::max(tc, t);
     which = w;
-  } else if (hz < sp_[i].texit) {
-    ts = hz;
+  } else {
+    ts = w1;
     which = EventSource::RECHECK;
   }
 }
@@ -393,7 +407,7 @@ void EventEngine::follow_script(int i, StepStats &st)
 // takes it now.
 bool EventEngine::consume_script(int i, double t, int64_t partner, int64_t img, StepStats &st)
 {
-  if (script_time(i) != t) return false;
+  if (spos_[i] >= static_cast<int>(script_[i].size()) || script_time(i) != t) return false;
   const HistoryEvent &e = script_[i][spos_[i]];
   int k[3];
   unpack_image(img, k);
@@ -474,6 +488,7 @@ void EventEngine::collide(int i, StepStats &st)
         // script that ignores a sphere could crush it against a wall without end; the
         // scripted sphere is ignored for the rest of the round
         st.conflicts++;
+        st.first_conflict = std::min(st.first_conflict, t);
         void_[k] = 1;
       }
       continue;
@@ -515,6 +530,12 @@ void EventEngine::collide(int i, StepStats &st)
 void EventEngine::script_event(int i, StepStats &st)
 {
   const double t = key_[i];
+  if (spos_[i] >= static_cast<int>(script_[i].size())) {
+    // released: from now on it moves on its own (its trajectory stays as it is)
+    scripted_[i] = 0;
+    predict(i, t);
+    return;
+  }
   // a sphere that predicted its contact with i at this very time collides first (and so
   // takes i's event if the script agrees)
   for (const Neighbour &e : nb_[i]) {
@@ -525,7 +546,7 @@ void EventEngine::script_event(int i, StepStats &st)
       break;
     }
   }
-  if (script_time(i) == t) {
+  if (spos_[i] < static_cast<int>(script_[i].size()) && script_time(i) == t) {
     follow_script(i, st);
     predict(i, t);
   }
@@ -786,7 +807,9 @@ StepStats EventEngine::step(double T, const double *g, double t0)
       // a new shell about where the sphere is; its trajectory (and so every prediction that
       // others hold with it) stays as it is
       rebuild(i, t, st);
-      predict(i, t);
+      predict_shell(i, t);
+      predict_pairs(i, t, -1, 0);
+      update_key(i);
     } else if (kind == SCRIPT)
       script_event(i, st);
     else

@@ -94,6 +94,7 @@ struct StepStats {
   bool aborted = false;                     // hard limit reached: state is not valid
   int64_t script_events = 0;                // trajectory changes of scripted spheres
   int64_t conflicts = 0;                    // collisions with scripted spheres their script lacks
+  double first_conflict = 1e300;            // time of the first
   double dissipated = 0.0;                  // kinetic energy lost
   double virial[6] = {0, 0, 0, 0, 0, 0};    // sum over collisions of r_ij (x) J_i, owned only
 };
@@ -212,8 +213,9 @@ class EventEngine {
     if (r != rbar_) fresh_ = true;
     rbar_ = r;
   }
-  // Local mode: sphere i follows these events in the next step (cleared after it).
-  void set_script(int i, const HistoryEvent *ev, int nev);
+  // Local mode: sphere i follows these events in the next step (cleared after it) until time
+  // release (after the events at that time), from when on it moves on its own.
+  void set_script(int i, const HistoryEvent *ev, int nev, double release = 1e300);
   void clear_scripts();
   bool scripted(int i) const { return !scripted_.empty() && scripted_[i]; }
   bool voided(int i) const { return local_ && void_[i]; }
@@ -309,6 +311,7 @@ class EventEngine {
   // local mode
   std::vector<std::vector<HistoryEvent>> hist_, script_;
   std::vector<int> spos_;        // next script event of each sphere
+  std::vector<double> release_;  // when each scripted sphere moves on its own
   std::vector<char> scripted_, met_;
   std::vector<char> void_;       // scripted spheres in conflict: ignored for the rest of the step
 
@@ -352,11 +355,12 @@ class EventEngine {
   // canonical order of a pair: whether a comes first
   bool first(int a, int b) const { return tag[a] < tag[b] || (tag[a] == tag[b] && a < b); }
   double pair_time(int a, int b, int64_t img_ab, double sigma) const;
+  // the next script event of sphere i, or its release
   double script_time(int i) const
   {
-    return (!scripted_.empty() && scripted_[i] && spos_[i] < static_cast<int>(script_[i].size()))
-        ? script_[i][spos_[i]].t
-        : 1e300;
+    if (scripted_.empty() || !scripted_[i]) return 1e300;
+    return spos_[i] < static_cast<int>(script_[i].size()) ? script_[i][spos_[i]].t
+                                                           : release_[i];
   }
   void record(int i, double t, int64_t partner, int64_t img);
   void follow_script(int i, StepStats &st);
