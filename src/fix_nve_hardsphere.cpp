@@ -60,8 +60,9 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), drift_mode(BALLISTIC), overlap_mode(OVERLAP_ERROR), vmin(0.0), tc(0.0),
     maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), dtv(0.0), dtf(0.0),
     spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr), engine(new HardSphere::EventEngine),
-    fwd(nullptr), fwd_mode(FWD_STATE), fwd_chunk(0), rbar(0.0), reach(0.0), rounds_last(0),
-    rounds_max(0), travel_max(0.0), travel_round(0.0), rmax_group(0.0)
+    fwd(nullptr), anc(nullptr), fwd_mode(FWD_STATE), fwd_chunk(0), rbar(0.0), reach(0.0), rounds_last(0),
+    rounds_max(0), travel_max(0.0), travel_round(0.0), rmax_group(0.0), epoch_time(0.0), tnow(0.0),
+    epoch_reset(true)
 {
   if (lmp->citeme) lmp->citeme->add(cite_hardsphere);
   gravity[0] = gravity[1] = gravity[2] = 0.0;
@@ -156,7 +157,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   thermo_virial = 1;
   restart_global = 1;
   restart_peratom = 1;
-  maxexchange = 1;
+  maxexchange = 1 + NANC;
   comm_forward = std::max(NFWD, 1 + HCHUNK * NHIST);
 
   for (double &s : step_stats) s = 0.0;
@@ -165,7 +166,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   FixNVEHardsphere::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) lastcoll[i] = NEVER;
+  for (int i = 0; i < atom->nlocal; i++) FixNVEHardsphere::set_arrays(i);
 }
 
 FixNVEHardsphere::~FixNVEHardsphere()
@@ -175,6 +176,7 @@ FixNVEHardsphere::~FixNVEHardsphere()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(lastcoll);
   memory->destroy(fwd);
+  memory->destroy(anc);
   delete engine;
 }
 
@@ -251,6 +253,7 @@ void FixNVEHardsphere::init()
 void FixNVEHardsphere::reset_dt()
 {
   engine->invalidate();
+  epoch_reset = true;
   dtv = update->dt;
   dtf = 0.5 * update->dt * force->ftm2v;
   for (int d = 0; d < 3; d++) gdrift[d] = (drift_mode == BALLISTIC) ? gravity[d] : 0.0;
@@ -266,6 +269,7 @@ void FixNVEHardsphere::setup(int /*vflag*/)
   // each run starts its predictions afresh (so that a run continued from a restart file
   // repeats the uninterrupted one exactly)
   engine->invalidate();
+  epoch_reset = true;
   if (parallel_mode == DOMAIN) {
     // the shell margin from the smallest and largest radius (exact on any number of ranks)
     double in[2] = {-1e300, -1e300}, out[2];
@@ -388,9 +392,11 @@ void FixNVEHardsphere::scatter()
     for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) {
       const int i = eng_atom[e];
       if (i >= nlocal) continue;    // a ghost
+      double *a = anc[i];
+      engine->anchor(e, a[0], &a[1], &a[4]);
       for (int d = 0; d < 3; d++) {
-        x[i][d] = engine->x[3 * e + d];
-        v[i][d] = engine->v[3 * e + d];
+        x[i][d] = a[7 + d] = engine->x[3 * e + d];
+        v[i][d] = a[10 + d] = engine->v[3 * e + d];
         if (spin) omega[i][d] = engine->w[3 * e + d];
       }
       lastcoll[i] = engine->last_collision[e];
@@ -418,21 +424,50 @@ void FixNVEHardsphere::gather_local()
 {
   const int nlocal = atom->nlocal;
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  int *mask = atom->mask;
+  // each sphere's anchor (its state after its last change, which predictions start from): the
+  // engine's from the last step, unless something outside changed the sphere (a kick, a move)
+  // or the epoch starts anew; LAMMPS's periodic wraps shift it
+  const double t0 = current_time() - dtv;
+  if (epoch_reset) epoch_time = t0;
+  tnow = epoch_reset ? 0.0 : t0 - epoch_time;
   for (int i = 0; i < nlocal; i++) {
+    double *a = anc[i];
+    bool fresh = epoch_reset || std::isnan(a[0]) || !(mask[i] & groupbit);
+    for (int d = 0; d < 3 && !fresh; d++) {
+      if (v[i][d] != a[10 + d]) fresh = true;
+      if (x[i][d] == a[7 + d]) continue;
+      const double L = domain->periodicity[d] ? domain->prd[d] : 0.0;
+      if (L > 0.0 && x[i][d] == a[7 + d] - L) {
+        a[1 + d] -= L;
+        a[7 + d] -= L;
+      } else if (L > 0.0 && x[i][d] == a[7 + d] + L) {
+        a[1 + d] += L;
+        a[7 + d] += L;
+      } else
+        fresh = true;
+    }
+    if (fresh) {
+      a[0] = tnow;
+      for (int d = 0; d < 3; d++) {
+        a[1 + d] = x[i][d];
+        a[4 + d] = v[i][d];
+      }
+    }
     double *f = fwd[i];
     for (int d = 0; d < 3; d++) {
-      f[d] = x[i][d];
+      f[d] = a[1 + d];
       f[3 + d] = 0.0;
-      f[6 + d] = v[i][d];
+      f[6 + d] = a[4 + d];
       f[9 + d] = omega ? omega[i][d] : 0.0;
     }
     f[12] = lastcoll[i];
+    f[13] = a[0];
   }
   fwd_mode = FWD_STATE;
   comm->forward_comm(this, NFWD);
 
   const int nall = nlocal + atom->nghost;
-  int *mask = atom->mask;
   eng_atom.clear();
   atom_eng.assign(nall, -1);
   owned_tags.clear();
@@ -477,12 +512,33 @@ void FixNVEHardsphere::gather_local()
       engine->v[3 * e + d] = f[6 + d];
       engine->w[3 * e + d] = f[9 + d];
     }
+    engine->anchor_t[e] = f[13];
     engine->radius[e] = atom->radius[i];
     engine->mass[e] = atom->rmass[i];
     engine->last_collision[e] = f[12];
     engine->mask[e] = mask[i];
     engine->owned[e] = i < nlocal ? 1 : 0;
   }
+  // where each sphere is at the start of the step
+  xs0.resize(3 * (size_t) n);
+  for (int e = 0; e < n; e++) {
+    const double h = tnow - engine->anchor_t[e];
+    for (int d = 0; d < 3; d++)
+      xs0[3 * e + d] = engine->x[3 * e + d] + engine->v[3 * e + d] * h + 0.5 * gdrift[d] * h * h;
+  }
+  // the set of spheres (and their order) changed: start afresh from the anchors
+  std::vector<tagint> sig(2 * (size_t) n);
+  for (int e = 0; e < n; e++) {
+    sig[2 * e] = engine->tag[e];
+    sig[2 * e + 1] = (tagint) ((engine->image[3 * e] + 512) * 1048576 +
+                               (engine->image[3 * e + 1] + 512) * 1024 +
+                               engine->image[3 * e + 2] + 512);
+  }
+  if (epoch_reset)
+    engine->invalidate();
+  else if (sig != engine_sig)
+    engine->refresh();
+  engine_sig.swap(sig);
   double lo[3], hi[3], len[3];
   bool per[3] = {false, false, false};
   for (int d = 0; d < 3; d++) {
@@ -497,6 +553,7 @@ void FixNVEHardsphere::gather_local()
   v0 = engine->v;
   w0 = engine->w;
   lc0 = engine->last_collision;
+  at0 = engine->anchor_t;
 }
 
 static void pack_event(const HardSphere::EventEngine::HistoryEvent &e, double *b)
@@ -625,7 +682,7 @@ double FixNVEHardsphere::first_disagreement(double conflict)
       // distance of the ghost's start (in its image) from the box of our spheres
       double d2 = 0.0;
       for (int d = 0; d < 3; d++) {
-        const double c = x0[3 * e + d] + engine->image[3 * e + d] * domain->prd[d];
+        const double c = xs0[3 * e + d] + engine->image[3 * e + d] * domain->prd[d];
         const double g = std::max(0.0, std::max(own_lo[d] - c, c - own_hi[d]));
         d2 += g * g;
       }
@@ -670,15 +727,17 @@ double FixNVEHardsphere::own_travel() const
   double travel = 0.0;
   for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) {
     if (!engine->owned[e]) continue;
-    double tp = 0.0, s = 0.0;
-    const double *vp = &v0[3 * e];
+    double tp = tnow, s = 0.0;
+    double vs[3];
+    for (int d = 0; d < 3; d++) vs[d] = v0[3 * e + d] + gdrift[d] * (tnow - at0[e]);
+    const double *vp = vs;
     for (const auto &ev : engine->history(e)) {
       const double h = ev.t - tp;
       s += std::sqrt(vp[0] * vp[0] + vp[1] * vp[1] + vp[2] * vp[2]) * h + 0.5 * g * h * h;
       tp = ev.t;
       vp = ev.v;
     }
-    const double h = dtv - tp;
+    const double h = tnow + dtv - tp;
     s += std::sqrt(vp[0] * vp[0] + vp[1] * vp[1] + vp[2] * vp[2]) * h + 0.5 * g * h * h;
     travel = std::max(travel, s);
   }
@@ -701,6 +760,8 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
       engine->v = v0;
       engine->w = w0;
       engine->last_collision = lc0;
+      engine->anchor_t = at0;
+      engine->refresh();
       set_ghost_scripts(tau);
     }
     st = engine->step(dtv, gdrift, t0);
@@ -720,13 +781,14 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
                  "Fix nve/hardsphere: the ranks did not agree on the events of step {} after {} "
                  "rounds (the last disagreement at {:.6g} of the step): raise rounds, reduce the "
                  "time step, or use parallel replicated",
-                 update->ntimestep, rounds, first / dtv);
+                 update->ntimestep, rounds, (first - tnow) / dtv);
     // settled up to tau: each round moves it later (if it does not, the ghosts follow their
     // owners' whole histories, which settles at least one more event per round)
     tau = first > tau ? first : 1e300;
   }
   rounds_last = rounds;
   rounds_max = std::max(rounds_max, rounds);
+  epoch_reset = false;
 
   const double travel = travel_round;
 
@@ -865,6 +927,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
 
   HardSphere::StepStats st;
   if (parallel_mode == DOMAIN) {
+    if (update->ntimestep % REFRESH == 0) epoch_reset = true;
     domain_step(st);
     scatter();
   } else {
@@ -982,6 +1045,7 @@ void FixNVEHardsphere::write_restart(FILE *fp)
 {
   // the continued run starts its predictions afresh at this step: so does this one
   engine->invalidate();
+  epoch_reset = true;
   if (comm->me == 0) {
     int size = NTOTALS * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
@@ -998,28 +1062,34 @@ void FixNVEHardsphere::grow_arrays(int nmax)
 {
   memory->grow(lastcoll, nmax, "nve/hardsphere:lastcoll");
   memory->grow(fwd, nmax, NFWD, "nve/hardsphere:fwd");
+  memory->grow(anc, nmax, NANC, "nve/hardsphere:anc");
 }
 
 void FixNVEHardsphere::copy_arrays(int i, int j, int /*delflag*/)
 {
   lastcoll[j] = lastcoll[i];
+  for (int q = 0; q < NANC; q++) anc[j][q] = anc[i][q];
 }
 
 void FixNVEHardsphere::set_arrays(int i)
 {
   lastcoll[i] = NEVER;
+  anc[i][0] = std::nan("");    // no anchor yet
 }
 
+// the anchor travels with the atom (parallel domain: the new owner continues from it)
 int FixNVEHardsphere::pack_exchange(int i, double *buf)
 {
   buf[0] = lastcoll[i];
-  return 1;
+  for (int q = 0; q < NANC; q++) buf[1 + q] = anc[i][q];
+  return 1 + NANC;
 }
 
 int FixNVEHardsphere::unpack_exchange(int nlocal, double *buf)
 {
   lastcoll[nlocal] = buf[0];
-  return 1;
+  for (int q = 0; q < NANC; q++) anc[nlocal][q] = buf[1 + q];
+  return 1 + NANC;
 }
 
 int FixNVEHardsphere::pack_restart(int i, double *buf)

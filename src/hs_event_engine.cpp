@@ -41,6 +41,7 @@ void EventEngine::resize(int nnew)
   tag.resize(nnew);
   for (int i = nold; i < nnew; i++) tag[i] = i;
   image.resize(3 * static_cast<size_t>(nnew), 0);
+  anchor_t.resize(nnew, 0.0);
   n = nnew;
   x.resize(3 * n);
   v.resize(3 * n);
@@ -596,7 +597,7 @@ void EventEngine::collide_source(int i, int s, StepStats &st)
 
 bool EventEngine::need_fresh(double T, const double *g, double t0) const
 {
-  if (fresh_ || local_ || sp_.size() != static_cast<size_t>(n)) return true;
+  if (fresh_ || sp_.size() != static_cast<size_t>(n)) return true;
   if (ns_ != static_cast<int>(sources_.size())) return true;
   for (int d = 0; d < 3; d++) {
     if ((g ? g[d] : 0.0) != g_[d]) return true;
@@ -614,8 +615,12 @@ bool EventEngine::need_fresh(double T, const double *g, double t0) const
 
 void EventEngine::start_fresh(double T, const double *g, double t0)
 {
-  epoch_ = t0;
-  tend_ = 0.0;
+  // local mode may keep its epoch and take the anchors as given; otherwise everything is
+  // anchored at t0, the new epoch
+  const bool keep = local_ && keep_epoch_;
+  if (!keep) epoch_ = t0;
+  const double tnow = keep ? t0 - epoch_ : 0.0;
+  tend_ = tnow;
   for (int d = 0; d < 3; d++) {
     g_[d] = g ? g[d] : 0.0;
     boxlo_[d] = lo_[d];
@@ -651,7 +656,7 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
       sp_[i].x[d] = c;
       sp_[i].v[d] = v[3 * i + d];
     }
-    sp_[i].t = 0.0;
+    sp_[i].t = keep ? anchor_t[i] : 0.0;
     sp_[i].texit = 1e300;
   }
   count_.assign(n, 0);
@@ -684,20 +689,23 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   if (!(delta_ > 0.0)) delta_ = 1.0;    // point particles never collide: any shell will do
 
   // the grid covers the box (periodic dimensions) or the box and the spheres (others)
+  // shells about where the spheres are now
+  c_.resize(3 * static_cast<size_t>(n));
+  for (int i = 0; i < n; i++) {
+    double vl[3];
+    state_at(i, tnow, &c_[3 * i], vl);
+  }
   double glo[3], ghi[3];
   for (int d = 0; d < 3; d++) {
     glo[d] = lo_[d];
     ghi[d] = hi_[d];
     if (!periodic_[d])
       for (int i = 0; i < n; i++) {
-        glo[d] = std::min(glo[d], sp_[i].x[d] + soff_[3 * i + d]);
-        ghi[d] = std::max(ghi[d], sp_[i].x[d] + soff_[3 * i + d]);
+        glo[d] = std::min(glo[d], c_[3 * i + d] + soff_[3 * i + d]);
+        ghi[d] = std::max(ghi[d], c_[3 * i + d] + soff_[3 * i + d]);
       }
   }
   grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), n);
-  c_.resize(3 * static_cast<size_t>(n));
-  for (int i = 0; i < n; i++)
-    for (int d = 0; d < 3; d++) c_[3 * i + d] = sp_[i].x[d];
   if (nb_.size() < static_cast<size_t>(n)) nb_.resize(n);
   for (int i = 0; i < n; i++) nb_[i].clear();
   for (int i = 0; i < n; i++) {
@@ -706,24 +714,18 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
     grid_.insert(i, cs);
     link(i);    // links i with the spheres filed before it
   }
-  if (local_) {
-    if (hist_.size() < static_cast<size_t>(n)) hist_.resize(n);
-    for (int i = 0; i < n; i++) hist_[i].clear();
-    met_.assign(n, 0);
-    void_.assign(n, 0);
-    spos_.assign(n, 0);
-    if (!scripted_.empty() && scripted_.size() != static_cast<size_t>(n)) clear_scripts();
-  }
 
   const double zero[3] = {0.0, 0.0, 0.0};
-  for (EventSource *s : sources_) s->begin_drift(t0, T, g ? g : zero);
-  for (int i = 0; i < n; i++) predict_shell(i, 0.0);
+  for (EventSource *s : sources_) s->begin_drift(epoch_, T, g ? g : zero);
+  for (int i = 0; i < n; i++) predict_shell(i, tnow);
   for (int i = 0; i < n; i++) {
-    for (int s = 0; s < ns_; s++) predict_source(i, s, 0.0);
-    predict_pairs(i, 0.0, -1, 0);
+    for (int s = 0; s < ns_; s++) predict_source(i, s, tnow);
+    predict_pairs(i, tnow, -1, 0);
     update_key(i);
   }
   fresh_ = false;
+  keep_epoch_ = false;
+  first_ = false;
 }
 
 // Spheres that something outside the engine changed since the last step are taken as they are
@@ -731,6 +733,26 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
 void EventEngine::rebase(double t, StepStats &st)
 {
   dirty_.clear();
+  if (local_) {
+    // local mode: the caller passes every sphere's anchor; those that differ from ours (kicked,
+    // moved, or a ghost whose owner says otherwise) are taken as given
+    for (int i = 0; i < n; i++) {
+      Sphere &p = sp_[i];
+      const double *xi = &x[3 * i], *vi = &v[3 * i], *wi = &w[3 * i], *wp = &wprev_[3 * i];
+      if (p.t == anchor_t[i] && p.x[0] == xi[0] && p.x[1] == xi[1] && p.x[2] == xi[2] &&
+          p.v[0] == vi[0] && p.v[1] == vi[1] && p.v[2] == vi[2] && wp[0] == wi[0] &&
+          wp[1] == wi[1] && wp[2] == wi[2])
+        continue;
+      for (int d = 0; d < 3; d++) {
+        p.x[d] = xi[d];
+        p.v[d] = vi[d];
+      }
+      p.t = anchor_t[i];
+      count_[i]++;
+      rebuild(i, t, st);
+      dirty_.push_back(i);
+    }
+  } else
   for (int i = 0; i < n; i++) {
     const double *xi = &x[3 * i], *vi = &v[3 * i], *xo = &xout_[3 * i], *vo = &vout_[3 * i];
     bool moved = false;
@@ -781,6 +803,14 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     return st;
   }
   T_ = T;
+  if (local_) {
+    if (hist_.size() < static_cast<size_t>(n)) hist_.resize(n);
+    for (int i = 0; i < n; i++) hist_[i].clear();
+    met_.assign(n, 0);
+    void_.assign(n, 0);
+    spos_.assign(n, 0);
+    if (!scripted_.empty() && scripted_.size() != static_cast<size_t>(n)) clear_scripts();
+  }
   if (need_fresh(T, g, t0)) {
     start_fresh(T, g, t0);
     st.reinit = true;
@@ -833,7 +863,10 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   xout_ = x;
   vout_ = v;
   tend_ = tend;
-  if (local_) clear_scripts();
+  if (local_) {
+    clear_scripts();
+    wprev_ = w;
+  }
   return st;
 }
 

@@ -164,6 +164,9 @@ class EventEngine {
   std::vector<int> mask;                 // n, group bits (read by event sources)
   std::vector<int64_t> tag;              // n, atom IDs (order of pair arithmetic); default index
   std::vector<int> image;                // 3n, local mode: image of each copy (x + image L)
+  std::vector<double> anchor_t;          // n, local mode: x, v are each sphere's anchor (its
+                                         // state after its last change), at this time
+                                         // (relative to the epoch)
 
   // One event of a sphere's history: its time (relative to the step start), its state right
   // after it, and what it met: an atom ID (pair) with the image of that copy relative to this
@@ -226,7 +229,24 @@ class EventEngine {
 
   // Start all predictions afresh at the next step (the sphere set or order changed, a run
   // starts, anything the engine cannot see changed).
-  void invalidate() { fresh_ = true; }
+  void invalidate()
+  {
+    fresh_ = true;
+    keep_epoch_ = false;
+  }
+  // Local mode: start afresh at the next step from the anchors passed, keeping the epoch (event
+  // times do not depend on it: a rank can start afresh alone, or replay a step).
+  void refresh() { fresh_ = true; keep_epoch_ = !first_; }
+  double epoch() const { return epoch_; }
+  // Local mode: sphere i's anchor after the last step (time relative to the epoch)
+  void anchor(int i, double &t, double *xa, double *va) const
+  {
+    t = sp_[i].t;
+    for (int d = 0; d < 3; d++) {
+      xa[d] = sp_[i].x[d];
+      va[d] = sp_[i].v[d];
+    }
+  }
 
   // Advance all spheres from absolute time t0 to t0 + T under acceleration g (may be null).
   // Returns the statistics of this step.
@@ -288,6 +308,8 @@ class EventEngine {
 
   // persistent state (internal times are relative to epoch_)
   bool fresh_ = true;
+  bool keep_epoch_ = false, first_ = true;
+  std::vector<double> wprev_;
   double epoch_ = 0.0, tend_ = 0.0, T_ = 0.0, delta_ = 0.0, rmax_ = 0.0;
   double g_[3] = {0, 0, 0}, gabs_ = 0.0;
   double len_[3] = {0, 0, 0}, boxlo_[3] = {0, 0, 0}, boxhi_[3] = {0, 0, 0};
