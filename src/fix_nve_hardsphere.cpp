@@ -58,11 +58,11 @@ static const char cite_hardsphere[] =
 
 FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), drift_mode(BALLISTIC), overlap_mode(OVERLAP_ERROR), vmin(0.0), tc(0.0),
-    maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), dtv(0.0), dtf(0.0),
+    maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), ghost_depth(4.0), dtv(0.0), dtf(0.0),
     spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr), engine(new HardSphere::EventEngine),
     fwd(nullptr), anc(nullptr), fwd_mode(FWD_STATE), fwd_chunk(0), rbar(0.0), reach(0.0), rounds_last(0),
     rounds_max(0), travel_max(0.0), travel_round(0.0), rmax_group(0.0), epoch_time(0.0), tnow(0.0),
-    epoch_reset(true)
+    epoch_reset(true), set_built(-1), set_nlocal(-1), comm_doubles(0.0), comm_last(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_hardsphere);
   gravity[0] = gravity[1] = gravity[2] = 0.0;
@@ -121,6 +121,13 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
                    "Unknown fix nve/hardsphere parallel mode {}: use domain or replicated",
                    arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "ghost") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere ghost", error);
+      ghost_depth = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ghost_depth < 0.0 || ghost_depth > 100.0)
+        error->all(FLERR, iarg + 1, "Fix nve/hardsphere ghost = {} must be >= 0 and <= 100",
+                   ghost_depth);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "rounds") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere rounds", error);
       maxrounds = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -150,7 +157,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   time_integrate = 1;
   dynamic_group_allow = 0;
   vector_flag = 1;
-  size_vector = 12;
+  size_vector = 13;
   global_freq = 1;
   extvector = 0;
   virial_global_flag = 1;
@@ -239,7 +246,11 @@ void FixNVEHardsphere::init()
     const double g = std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] +
                                gravity[2] * gravity[2]);
     const double travel = std::max(out[0], 4.0 * out[1] * update->dt + g * update->dt * update->dt);
-    const double need = 2.0 * out[0] + 2.0 * std::max(travel, travel_max) + neighbor->skin;
+    // deeper ghost layers let a rank's own view of its ghosts be right more often (fewer
+    // replays): at least ghost_depth largest diameters
+    const double need = std::max(2.0 * out[0] + 2.0 * std::max(travel, travel_max),
+                                 ghost_depth * 2.0 * out[0]) +
+        neighbor->skin;
     if (need > comm->cutghostuser) {
       comm->cutghostuser = need;
       if (comm->me == 0)
@@ -468,27 +479,42 @@ void FixNVEHardsphere::gather_local()
   comm->forward_comm(this, NFWD);
 
   const int nall = nlocal + atom->nghost;
-  eng_atom.clear();
-  atom_eng.assign(nall, -1);
-  owned_tags.clear();
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit) {
-      eng_atom.push_back(i);
-      owned_tags.push_back(atom->tag[i]);
+  // the engine's spheres (this rank's and its ghosts, in atom-ID order) change only when LAMMPS
+  // rebuilds its neighbor lists and ghosts
+  const bool same_set = neighbor->lastcall == set_built && nall == (int) atom_eng.size() &&
+      nlocal == set_nlocal && !epoch_reset;
+  if (!same_set) {
+    eng_atom.clear();
+    atom_eng.assign(nall, -1);
+    owned_tags.clear();
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) {
+        eng_atom.push_back(i);
+        owned_tags.push_back(atom->tag[i]);
+      }
+    // in periodic dimensions that one rank spans the engine finds the periodic images itself:
+    // the ghosts that are such images are left out
+    for (int i = nlocal; i < nall; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      bool image_copy = false;
+      for (int d = 0; d < 3; d++)
+        if (internal_dim(d) && fwd[i][3 + d] != 0.0) image_copy = true;
+      if (!image_copy) eng_atom.push_back(i);
     }
-  for (int i = nlocal; i < nall; i++)
-    if (mask[i] & groupbit) eng_atom.push_back(i);
-  // engine order: by atom ID, then image (so that simultaneous events are taken in the same
-  // order on every rank)
-  auto img = [&](int i, int d) { return static_cast<int>(fwd[i][3 + d]); };
-  std::sort(eng_atom.begin(), eng_atom.end(), [&](int a, int b) {
-    if (atom->tag[a] != atom->tag[b]) return atom->tag[a] < atom->tag[b];
-    for (int d = 0; d < 3; d++)
-      if (img(a, d) != img(b, d)) return img(a, d) < img(b, d);
-    return false;
-  });
-  for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) atom_eng[eng_atom[e]] = e;
-  std::sort(owned_tags.begin(), owned_tags.end());
+    // engine order: by atom ID, then image (so that simultaneous events are taken in the same
+    // order on every rank)
+    auto img = [&](int i, int d) { return static_cast<int>(fwd[i][3 + d]); };
+    std::sort(eng_atom.begin(), eng_atom.end(), [&](int a, int b) {
+      if (atom->tag[a] != atom->tag[b]) return atom->tag[a] < atom->tag[b];
+      for (int d = 0; d < 3; d++)
+        if (img(a, d) != img(b, d)) return img(a, d) < img(b, d);
+      return false;
+    });
+    for (int e = 0; e < static_cast<int>(eng_atom.size()); e++) atom_eng[eng_atom[e]] = e;
+    std::sort(owned_tags.begin(), owned_tags.end());
+    set_built = neighbor->lastcall;
+    set_nlocal = nlocal;
+  }
   for (int d = 0; d < 3; d++) {
     own_lo[d] = 1e300;
     own_hi[d] = -1e300;
@@ -536,8 +562,19 @@ void FixNVEHardsphere::gather_local()
   }
   if (epoch_reset)
     engine->invalidate();
-  else if (sig != engine_sig)
-    engine->refresh();
+  else if (sig != engine_sig) {
+    // both lists are in engine order (atom ID, then image): match them in one pass
+    std::vector<int> old_of_new(n, -1);
+    const size_t nold = engine_sig.size() / 2;
+    size_t j = 0;
+    for (int k = 0; k < n; k++) {
+      const tagint a = sig[2 * k], b = sig[2 * k + 1];
+      while (j < nold && (engine_sig[2 * j] < a || (engine_sig[2 * j] == a && engine_sig[2 * j + 1] < b)))
+        j++;
+      if (j < nold && engine_sig[2 * j] == a && engine_sig[2 * j + 1] == b) old_of_new[k] = (int) j++;
+    }
+    engine->remap(old_of_new);
+  }
   engine_sig.swap(sig);
   double lo[3], hi[3], len[3];
   bool per[3] = {false, false, false};
@@ -545,6 +582,7 @@ void FixNVEHardsphere::gather_local()
     lo[d] = domain->boxlo[d];
     hi[d] = domain->boxhi[d];
     len[d] = domain->periodicity[d] ? domain->prd[d] : 0.0;
+    per[d] = internal_dim(d);
   }
   engine->set_box(lo, hi, per);
   engine->set_local(true, len);
@@ -593,6 +631,7 @@ int FixNVEHardsphere::pack_forward_comm(int n, int *list, double *buf, int pbc_f
         for (int d = 0; d < 3; d++) buf[m + 3 + d] += pbc[d];
       m += NFWD;
     }
+    comm_doubles += m;
     return m;
   }
   const int nlocal = atom->nlocal;
@@ -618,6 +657,7 @@ int FixNVEHardsphere::pack_forward_comm(int n, int *list, double *buf, int pbc_f
       }
     }
   }
+  comm_doubles += m;
   return m;
 }
 
@@ -792,11 +832,13 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
 
   const double travel = travel_round;
 
-  double sums[8] = {(double) st.collisions, (double) st.source_events, st.dissipated,
+  double sums[9] = {(double) st.collisions, (double) st.source_events, st.dissipated,
                     (double) st.vmin_hits,  (double) st.tc_hits,        (double) st.cap_hits,
-                    (double) st.expansions, (double) st.script_events};
-  double all[8];
-  MPI_Allreduce(sums, all, 8, MPI_DOUBLE, MPI_SUM, world);
+                    (double) st.expansions, (double) st.script_events,  comm_doubles};
+  double all[9];
+  MPI_Allreduce(sums, all, 9, MPI_DOUBLE, MPI_SUM, world);
+  comm_last = all[8];
+  comm_doubles = 0.0;
   double mx[2] = {(double) st.max_events, travel}, mxall[2];
   MPI_Allreduce(mx, mxall, 2, MPI_DOUBLE, MPI_MAX, world);
   st.collisions = (int64_t) all[0];
@@ -993,16 +1035,17 @@ void FixNVEHardsphere::final_integrate()
    1 collisions this step, 2 total collisions, 3 wall events this step, 4 total wall events,
    5 max events of one sphere this step, 6 energy dissipated this step, 7 total dissipated,
    8 vmin activations, 9 TC activations, 10 maxevents activations (totals),
-   11 rounds of the last step (parallel domain), 12 most rounds of one step
+   11 rounds of the last step (parallel domain), 12 most rounds of one step, 13 bytes this fix
+   sent to other ranks (and itself) in the last step, all ranks together
 ------------------------------------------------------------------------- */
 
 double FixNVEHardsphere::compute_vector(int n)
 {
-  const double values[12] = {step_stats[0], totals[0], step_stats[1], totals[1],
+  const double values[13] = {step_stats[0], totals[0], step_stats[1], totals[1],
                              step_stats[2], step_stats[3], totals[2], totals[3],
                              totals[4],     totals[5],     (double) rounds_last,
-                             (double) rounds_max};
-  return (n >= 0 && n < 12) ? values[n] : 0.0;
+                             (double) rounds_max, comm_last * sizeof(double)};
+  return (n >= 0 && n < 13) ? values[n] : 0.0;
 }
 
 void FixNVEHardsphere::add_source(HardSphere::EventSource *s, const std::string &name)
@@ -1121,4 +1164,10 @@ double FixNVEHardsphere::memory_usage()
 {
   return (double) atom->nmax * sizeof(double) + (double) recvbuf.capacity() * sizeof(double) +
       engine->memory_bytes();
+}
+
+bool FixNVEHardsphere::internal_dim(int d) const
+{
+  if (d == 2 && domain->dimension == 2) return false;
+  return domain->periodicity[d] && comm->procgrid[d] == 1 && comm->style == Comm::BRICK;
 }

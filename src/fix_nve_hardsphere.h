@@ -77,6 +77,7 @@ class FixNVEHardsphere : public Fix {
   double shell;    // neighbour-shell margin in mean radii
   int parallel_mode;
   int maxrounds;    // domain mode: most replay rounds of one step
+  double ghost_depth;    // domain mode: ghost atoms out to at least this many largest diameters
   static constexpr int REFRESH = 1000;    // steps between fresh starts of the predictions
   double dtv, dtf;
   bool spin;
@@ -117,6 +118,9 @@ class FixNVEHardsphere : public Fix {
   double rmax_group;    // largest radius in the group
   double epoch_time, tnow;    // domain mode: the engine's epoch; the step start relative to it
   bool epoch_reset;           // start the epoch anew at the next step
+  bigint set_built;           // neighbor build step of the engine's sphere set
+  int set_nlocal;
+  double comm_doubles, comm_last;    // doubles packed for forward communication
 
   // gather buffers
   std::vector<int> counts, displs, order, slot_of;
@@ -131,6 +135,8 @@ class FixNVEHardsphere : public Fix {
   void domain_step(HardSphere::StepStats &);
   void check_reach(bool at_setup);
   double own_travel() const;
+  // a periodic dimension that one rank spans: the engine handles its images
+  bool internal_dim(int d) const;
   void gather();
   void scatter();
   void check_overlaps();

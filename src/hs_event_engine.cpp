@@ -219,8 +219,8 @@ void EventEngine::link(int i)
       d[q] = c_[3 * j + q] + soff_[3 * j + q] + k[q] * len_[q] - ci[q];
     if (dot3(d, d) >= s * s) return;
     int kk[3] = {k[0], k[1], k[2]};
-    if (local_)
-      for (int q = 0; q < 3; q++) kk[q] = image[3 * j + q] - image[3 * i + q];
+    if (local_)    // the grid's own periodic images plus those of the ghost copies
+      for (int q = 0; q < 3; q++) kk[q] += image[3 * j + q] - image[3 * i + q];
     const int mk[3] = {-kk[0], -kk[1], -kk[2]};
     nb_[i].push_back({j, pack_image(kk)});
     nb_[j].push_back({i, pack_image(mk)});
@@ -641,7 +641,7 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   for (int i = 0; i < n; i++) {
     for (int d = 0; d < 3; d++) {
       double c = x[3 * i + d];
-      if (len_[d] > 0.0) {
+      if (len_[d] > 0.0 && !local_) {
         int &k = shift_[3 * i + d];
         if (c < lo_[d]) {
           c += len_[d];
@@ -726,6 +726,127 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   fresh_ = false;
   keep_epoch_ = false;
   first_ = false;
+}
+
+void EventEngine::remap(const std::vector<int> &old_of_new)
+{
+  const int nn = static_cast<int>(old_of_new.size());
+  const int nold = static_cast<int>(sp_.size());
+  if (fresh_ || !local_ || nn != n || ns_ != static_cast<int>(sources_.size()) || nold == 0) {
+    fresh_ = true;
+    keep_epoch_ = !first_;
+    return;
+  }
+  const double t = tend_;
+  std::vector<int> new_of_old(nold, -1);
+  for (int k = 0; k < nn; k++)
+    if (old_of_new[k] >= 0) new_of_old[old_of_new[k]] = k;
+
+  std::vector<Sphere> sp2(nn);
+  std::vector<double> c2(3 * static_cast<size_t>(nn)), pt2(nn, 1e300), st2(static_cast<size_t>(nn) * ns_, 1e300),
+      wp2(3 * static_cast<size_t>(nn), 0.0);
+  std::vector<uint32_t> count2(nn, 0), pcount2(nn, 0);
+  std::vector<int> pj2(nn, -1), sw2(static_cast<size_t>(nn) * ns_, 0);
+  std::vector<int64_t> pimg2(nn, 0);
+  std::vector<std::vector<Neighbour>> nb2(nn);
+  std::vector<char> todo(nn, 0);    // 1: new, 2: kept but its pair partner is gone
+  for (int k = 0; k < nn; k++) {
+    const int o = old_of_new[k];
+    if (o < 0) {
+      Sphere &p = sp2[k];
+      for (int d = 0; d < 3; d++) {
+        p.x[d] = x[3 * k + d];
+        p.v[d] = v[3 * k + d];
+      }
+      p.t = anchor_t[k];
+      p.texit = 1e300;
+      todo[k] = 1;
+      continue;
+    }
+    sp2[k] = sp_[o];
+    for (int d = 0; d < 3; d++) {
+      c2[3 * k + d] = c_[3 * o + d];
+      wp2[3 * k + d] = wprev_.size() > 3 * static_cast<size_t>(o) + d ? wprev_[3 * o + d] : 0.0;
+    }
+    count2[k] = count_[o];
+    for (int q = 0; q < ns_; q++) {
+      st2[static_cast<size_t>(k) * ns_ + q] = st_[static_cast<size_t>(o) * ns_ + q];
+      sw2[static_cast<size_t>(k) * ns_ + q] = swhich_[static_cast<size_t>(o) * ns_ + q];
+    }
+    if (pj_[o] >= 0) {
+      if (new_of_old[pj_[o]] >= 0) {
+        pj2[k] = new_of_old[pj_[o]];
+        pt2[k] = pt_[o];
+        pimg2[k] = pimg_[o];
+        pcount2[k] = pcount_[o];
+      } else
+        todo[k] = 2;
+    }
+    for (const Neighbour &e : nb_[o])
+      if (new_of_old[e.j] >= 0) nb2[k].push_back({new_of_old[e.j], e.img});
+  }
+  sp_.swap(sp2);
+  c_.swap(c2);
+  pt_.swap(pt2);
+  st_.swap(st2);
+  wprev_.swap(wp2);
+  count_.swap(count2);
+  pcount_.swap(pcount2);
+  pj_.swap(pj2);
+  swhich_.swap(sw2);
+  pimg_.swap(pimg2);
+  nb_.swap(nb2);
+  shift_.assign(3 * static_cast<size_t>(nn), 0);
+  rprev_ = radius;
+  mprev_ = mass;
+  tprev_ = type;
+  maskprev_ = mask;
+  soff_.assign(3 * static_cast<size_t>(nn), 0.0);
+  for (int i = 0; i < nn; i++)
+    for (int d = 0; d < 3; d++) soff_[3 * i + d] = image[3 * i + d] * plen_[d];
+  for (int i = 0; i < nn; i++) {
+    rmax_ = std::max(rmax_, radius[i]);
+    if (todo[i] == 1) {
+      double vl[3];
+      state_at(i, t, &c_[3 * i], vl);
+    }
+  }
+  // the grid anew over every shell centre; kept spheres first, new ones linked as filed
+  double glo[3], ghi[3];
+  for (int d = 0; d < 3; d++) {
+    glo[d] = lo_[d];
+    ghi[d] = hi_[d];
+    if (!periodic_[d])
+    for (int i = 0; i < nn; i++) {
+      glo[d] = std::min(glo[d], c_[3 * i + d] + soff_[3 * i + d]);
+      ghi[d] = std::max(ghi[d], c_[3 * i + d] + soff_[3 * i + d]);
+    }
+  }
+  grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), nn);
+  for (int pass = 0; pass < 2; pass++)
+    for (int i = 0; i < nn; i++) {
+      if ((todo[i] == 1) != (pass == 1)) continue;
+      double cs[3];
+      for (int d = 0; d < 3; d++) cs[d] = c_[3 * i + d] + soff_[3 * i + d];
+      grid_.insert(i, cs);
+      if (pass == 1) link(i);
+    }
+  key_.assign(nn, 1e300);
+  kind_.assign(nn, NONE);
+  heap_.resize(nn);
+  hpos_.resize(nn);
+  for (int i = 0; i < nn; i++) {
+    heap_[i] = {1e300, i};
+    hpos_[i] = i;
+  }
+  for (int i = 0; i < nn; i++)
+    if (todo[i] == 1) predict_shell(i, t);
+  for (int i = 0; i < nn; i++) {
+    if (todo[i] == 1)
+      for (int q = 0; q < ns_; q++) predict_source(i, q, t);
+    if (todo[i]) predict_pairs(i, t, -1, 0);
+    update_key(i);
+  }
 }
 
 // Spheres that something outside the engine changed since the last step are taken as they are

@@ -238,6 +238,11 @@ class EventEngine {
   // times do not depend on it: a rank can start afresh alone, or replay a step).
   void refresh() { fresh_ = true; keep_epoch_ = !first_; }
   double epoch() const { return epoch_; }
+  // Local mode: the sphere set changed (LAMMPS rebuilt its ghosts); sphere k of the new set was
+  // sphere old_of_new[k] of the last step (-1: new). Call after filling the new set's arrays and
+  // before step(): kept spheres keep their shells and predictions, new ones are linked and
+  // predicted, instead of everything starting afresh.
+  void remap(const std::vector<int> &old_of_new);
   // Local mode: sphere i's anchor after the last step (time relative to the epoch)
   void anchor(int i, double &t, double *xa, double *va) const
   {

@@ -28,7 +28,7 @@ void in(LAMMPS_NS::LAMMPS *l, const std::string &c)
 }
 
 // A rough, inelastic bidisperse gas (atom IDs independent of the rank count).
-void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps)
+void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps, const std::string &extra = "")
 {
   for (const char *c : {"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
                         "region b block 0 10 0 10 0 10", "create_box 2 b"})
@@ -48,6 +48,7 @@ void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps)
         "pair_style hardsphere", "pair_coeff 1 1 0.8 0.5", "pair_coeff 2 2 0.95 -0.4",
         "pair_coeff 1 2 0.9 0.2"})
     in(l, c);
+  if (!extra.empty()) in(l, extra);
   in(l, "fix hs all nve/hardsphere tc 1e-3 parallel " + mode);
   in(l, "timestep 0.02");
   in(l, "variable px equal vcm(all,x)*mass(all)");
@@ -110,6 +111,22 @@ TEST_F(DomainTest, GasIsTheSameOnAnyRankCount)
   EXPECT_NEAR(value("v_px"), value("v_px0"), 1e-12);
   EXPECT_NEAR(value("v_py"), value("v_py0"), 1e-12);
   EXPECT_GE(fixvec(lmp, "hs", 11), 1);
+}
+
+// A force kicks every sphere every step (each is anchored afresh at every step start), and
+// atoms migrate between ranks with their anchors
+TEST_F(DomainTest, KickedGasIsTheSameOnAnyRankCount)
+{
+  const std::string force = "fix push all addforce 0.3 -0.2 0.1";
+  auto *ref = serial_reference();
+  gas(ref, "domain", 200, force);
+  auto serial = global_state(ref);
+  delete ref;
+  create();
+  gas(lmp, "domain", 200, force);
+  auto mine = global_state(lmp);
+  EXPECT_GT(fixvec(lmp, "hs", 2), 1000);
+  EXPECT_EQ(max_abs_diff(mine, serial), 0.0);
 }
 
 TEST_F(DomainTest, VibratedBedIsTheSameOnAnyRankCount)
@@ -249,6 +266,8 @@ TEST_F(DomainTest, BadInput)
   EXPECT_LMP_ERROR("Unknown fix nve/hardsphere parallel mode bogus",
                    command("fix hs all nve/hardsphere parallel bogus"));
   EXPECT_LMP_ERROR("rounds = 1 must be >= 2", command("fix hs all nve/hardsphere rounds 1"));
+  EXPECT_LMP_ERROR("ghost = -1 must be >= 0 and <= 100",
+                   command("fix hs all nve/hardsphere ghost -1"));
 }
 
 }    // namespace
