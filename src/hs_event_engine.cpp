@@ -695,17 +695,7 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
     double vl[3];
     state_at(i, tnow, &c_[3 * i], vl);
   }
-  double glo[3], ghi[3];
-  for (int d = 0; d < 3; d++) {
-    glo[d] = lo_[d];
-    ghi[d] = hi_[d];
-    if (!periodic_[d])
-      for (int i = 0; i < n; i++) {
-        glo[d] = std::min(glo[d], c_[3 * i + d] + soff_[3 * i + d]);
-        ghi[d] = std::max(ghi[d], c_[3 * i + d] + soff_[3 * i + d]);
-      }
-  }
-  grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), n);
+  build_grid();
   if (nb_.size() < static_cast<size_t>(n)) nb_.resize(n);
   for (int i = 0; i < n; i++) nb_[i].clear();
   for (int i = 0; i < n; i++) {
@@ -726,6 +716,22 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   fresh_ = false;
   keep_epoch_ = false;
   first_ = false;
+}
+
+// An empty grid over the box (periodic dimensions) or the box and every shell centre (others).
+void EventEngine::build_grid()
+{
+  double glo[3], ghi[3];
+  for (int d = 0; d < 3; d++) {
+    glo[d] = lo_[d];
+    ghi[d] = hi_[d];
+    if (!periodic_[d])
+      for (int i = 0; i < n; i++) {
+        glo[d] = std::min(glo[d], c_[3 * i + d] + soff_[3 * i + d]);
+        ghi[d] = std::max(ghi[d], c_[3 * i + d] + soff_[3 * i + d]);
+      }
+  }
+  grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), n);
 }
 
 void EventEngine::remap(const std::vector<int> &old_of_new)
@@ -812,17 +818,7 @@ void EventEngine::remap(const std::vector<int> &old_of_new)
     }
   }
   // the grid anew over every shell centre; kept spheres first, new ones linked as filed
-  double glo[3], ghi[3];
-  for (int d = 0; d < 3; d++) {
-    glo[d] = lo_[d];
-    ghi[d] = hi_[d];
-    if (!periodic_[d])
-    for (int i = 0; i < nn; i++) {
-      glo[d] = std::min(glo[d], c_[3 * i + d] + soff_[3 * i + d]);
-      ghi[d] = std::max(ghi[d], c_[3 * i + d] + soff_[3 * i + d]);
-    }
-  }
-  grid_.build(glo, ghi, periodic_, 2.0 * (rmax_ + delta_), nn);
+  build_grid();
   for (int pass = 0; pass < 2; pass++)
     for (int i = 0; i < nn; i++) {
       if ((todo[i] == 1) != (pass == 1)) continue;

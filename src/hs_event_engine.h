@@ -394,6 +394,7 @@ class EventEngine {
   bool consume_script(int i, double t, int64_t partner, int64_t img, StepStats &st);
   void script_event(int i, StepStats &st);
   void link(int i);
+  void build_grid();
   void offset(int64_t img, double *off) const;
   void predict_pairs(int i, double t, int skip, int64_t skip_img);
   void predict_source(int i, int s, double t);

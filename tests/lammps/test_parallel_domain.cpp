@@ -28,8 +28,10 @@ void in(LAMMPS_NS::LAMMPS *l, const std::string &c)
 }
 
 // A rough, inelastic bidisperse gas (atom IDs independent of the rank count).
-void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps, const std::string &extra = "")
+void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps, const std::string &extra = "",
+         bool tiled = false)
 {
+  if (tiled) in(l, "comm_style tiled");
   for (const char *c : {"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
                         "region b block 0 10 0 10 0 10", "create_box 2 b"})
     in(l, c);
@@ -49,6 +51,7 @@ void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps, const std::s
         "pair_coeff 1 2 0.9 0.2"})
     in(l, c);
   if (!extra.empty()) in(l, extra);
+  if (tiled) in(l, "balance 1.0 rcb");
   in(l, "fix hs all nve/hardsphere tc 1e-3 parallel " + mode);
   in(l, "timestep 0.02");
   in(l, "variable px equal vcm(all,x)*mass(all)");
@@ -124,6 +127,21 @@ TEST_F(DomainTest, KickedGasIsTheSameOnAnyRankCount)
   delete ref;
   create();
   gas(lmp, "domain", 200, force);
+  auto mine = global_state(lmp);
+  EXPECT_GT(fixvec(lmp, "hs", 2), 1000);
+  EXPECT_EQ(max_abs_diff(mine, serial), 0.0);
+}
+
+// Recursive coordinate bisection (comm_style tiled, balance rcb): subdomains that are not a
+// brick grid
+TEST_F(DomainTest, RcbBalancedGasIsTheSameOnAnyRankCount)
+{
+  auto *ref = serial_reference();
+  gas(ref, "domain", 200);
+  auto serial = global_state(ref);
+  delete ref;
+  create();
+  gas(lmp, "domain", 200, "", true);
   auto mine = global_state(lmp);
   EXPECT_GT(fixvec(lmp, "hs", 2), 1000);
   EXPECT_EQ(max_abs_diff(mine, serial), 0.0);
