@@ -406,7 +406,7 @@ void FixNVEHardsphere::scatter()
       double *a = anc[i];
       engine->anchor(e, a[0], &a[1], &a[4]);
       for (int d = 0; d < 3; d++) {
-        x[i][d] = a[7 + d] = engine->x[3 * e + d];
+        x[i][d] = a[7 + d] = engine->x[3 * e + d] - a[13 + d] * domain->prd[d];
         v[i][d] = a[10 + d] = engine->v[3 * e + d];
         if (spin) omega[i][d] = engine->w[3 * e + d];
       }
@@ -442,6 +442,9 @@ void FixNVEHardsphere::gather_local()
   const double t0 = current_time() - dtv;
   if (epoch_reset) epoch_time = t0;
   tnow = epoch_reset ? 0.0 : t0 - epoch_time;
+  // A periodic wrap by LAMMPS does not move the anchor (which would change the round-off of
+  // every prediction made with it): the atom's wrap count a[13..15] goes into its image
+  // instead, so that anchor + image * L is where LAMMPS has the atom.
   for (int i = 0; i < nlocal; i++) {
     double *a = anc[i];
     bool fresh = epoch_reset || std::isnan(a[0]) || !(mask[i] & groupbit);
@@ -450,11 +453,11 @@ void FixNVEHardsphere::gather_local()
       if (x[i][d] == a[7 + d]) continue;
       const double L = domain->periodicity[d] ? domain->prd[d] : 0.0;
       if (L > 0.0 && x[i][d] == a[7 + d] - L) {
-        a[1 + d] -= L;
         a[7 + d] -= L;
+        a[13 + d] += 1.0;
       } else if (L > 0.0 && x[i][d] == a[7 + d] + L) {
-        a[1 + d] += L;
         a[7 + d] += L;
+        a[13 + d] -= 1.0;
       } else
         fresh = true;
     }
@@ -463,20 +466,24 @@ void FixNVEHardsphere::gather_local()
       for (int d = 0; d < 3; d++) {
         a[1 + d] = x[i][d];
         a[4 + d] = v[i][d];
+        a[13 + d] = 0.0;
       }
     }
     double *f = fwd[i];
     for (int d = 0; d < 3; d++) {
       f[d] = a[1 + d];
-      f[3 + d] = 0.0;
+      f[3 + d] = -a[13 + d];
       f[6 + d] = a[4 + d];
       f[9 + d] = omega ? omega[i][d] : 0.0;
+      f[14 + d] = 0.0;
     }
     f[12] = lastcoll[i];
     f[13] = a[0];
   }
+  // (one rank of a brick decomposition uses no ghost atoms: the engine finds the periodic
+  // images itself)
   fwd_mode = FWD_STATE;
-  comm->forward_comm(this, NFWD);
+  if (uses_ghosts()) comm->forward_comm(this, NFWD);
 
   const int nall = nlocal + atom->nghost;
   // the engine's spheres (this rank's and its ghosts, in atom-ID order) change only when LAMMPS
@@ -495,10 +502,10 @@ void FixNVEHardsphere::gather_local()
     // in periodic dimensions that one rank spans the engine finds the periodic images itself:
     // the ghosts that are such images are left out
     for (int i = nlocal; i < nall; i++) {
-      if (!(mask[i] & groupbit)) continue;
+      if (!(mask[i] & groupbit) || !uses_ghosts()) continue;
       bool image_copy = false;
       for (int d = 0; d < 3; d++)
-        if (internal_dim(d) && fwd[i][3 + d] != 0.0) image_copy = true;
+        if (internal_dim(d) && fwd[i][14 + d] != 0.0) image_copy = true;
       if (!image_copy) eng_atom.push_back(i);
     }
     // engine order: by atom ID, then image (so that simultaneous events are taken in the same
@@ -628,7 +635,10 @@ int FixNVEHardsphere::pack_forward_comm(int n, int *list, double *buf, int pbc_f
       const double *f = fwd[list[k]];
       for (int q = 0; q < NFWD; q++) buf[m + q] = f[q];
       if (pbc_flag)
-        for (int d = 0; d < 3; d++) buf[m + 3 + d] += pbc[d];
+        for (int d = 0; d < 3; d++) {
+          buf[m + 3 + d] += pbc[d];
+          buf[m + 14 + d] += pbc[d];
+        }
       m += NFWD;
     }
     comm_doubles += m;
@@ -696,6 +706,7 @@ void FixNVEHardsphere::exchange_histories()
   if ((int) auth.size() < nall) auth.resize(nall);
   for (int i = nlocal; i < nall; i++) auth[i].clear();
   fwd_mode = FWD_HISTORY;
+  if (uses_ghosts())
   for (fwd_chunk = 0; fwd_chunk * HCHUNK < kall; fwd_chunk++)
     comm->forward_comm(this, 1 + HCHUNK * NHIST);
 }
@@ -1170,4 +1181,9 @@ bool FixNVEHardsphere::internal_dim(int d) const
 {
   if (d == 2 && domain->dimension == 2) return false;
   return domain->periodicity[d] && comm->procgrid[d] == 1 && comm->style == Comm::BRICK;
+}
+
+bool FixNVEHardsphere::uses_ghosts() const
+{
+  return comm->nprocs > 1 || comm->style != Comm::BRICK;
 }

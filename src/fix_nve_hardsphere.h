@@ -96,8 +96,9 @@ class FixNVEHardsphere : public Fix {
   double totals[NTOTALS];    // collisions, source events, dissipated, vmin, tc, cap, expansions
 
   // domain mode
-  static constexpr int NFWD = 14;      // anchor x3, image3, anchor v3, omega3, last coll., anchor t
-  static constexpr int NANC = 13;      // anchor t, x3, v3; x3, v3 handed out
+  static constexpr int NFWD = 17;    // anchor x3, image3, anchor v3, omega3, last coll., anchor t,
+                                     // periodic crossings of the forward3
+  static constexpr int NANC = 16;    // anchor t, x3, v3; x3, v3 handed out; wraps by LAMMPS3
   static constexpr int HCHUNK = 4;     // history events per atom in one forward communication
   static constexpr int NHIST = 14;     // t, x3, v3, w3, partner, image3
   double **fwd;                        // per atom (owned and ghost): forwarded state
@@ -137,6 +138,7 @@ class FixNVEHardsphere : public Fix {
   double own_travel() const;
   // a periodic dimension that one rank spans: the engine handles its images
   bool internal_dim(int d) const;
+  bool uses_ghosts() const;
   void gather();
   void scatter();
   void check_overlaps();

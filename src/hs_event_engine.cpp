@@ -12,8 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <cstdio>
-#include <cstdlib>
 
 namespace HardSphere {
 
