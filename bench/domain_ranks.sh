@@ -4,13 +4,7 @@
 # seconds of the timed run, collisions and the most rounds of one step; domain mode must give
 # the same number of collisions on every rank count. Writes bench/out/domain_ranks.md.
 # Not a test: numbers depend on the machine.
-set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"
-mkdir -p "$here/bench/out"
-mpi=(mpirun --oversubscribe)
-[ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
-cd "$here/bench"
+source "$(dirname "$0")/mpi_env.sh"
 log=$(mktemp)
 {
   echo "| scene | N | mode | ranks | seconds | collisions | most rounds of a step |"

@@ -4,13 +4,7 @@
 # bytes mean anything there). Per run: seconds of the timed run, mean rounds per step, bytes
 # sent per step per rank, collisions per step. Writes bench/out/domain_scaling.md.
 # Not a test: numbers depend on the machine.
-set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"
-mkdir -p "$here/bench/out"
-mpi=(mpirun --oversubscribe)
-[ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
-cd "$here/bench"
+source "$(dirname "$0")/mpi_env.sh"
 log=$(mktemp)
 steps=${STEPS:-1000}
 {

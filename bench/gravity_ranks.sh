@@ -2,13 +2,7 @@
 # fix gravity/tree through LAMMPS on 1 and 2 MPI ranks (bench/in.gravity_cloud): seconds per
 # evaluation for N = 1e4 and 1e5 (tree) and 1e4 (direct). Writes bench/out/gravity_ranks.md.
 # Not a test: numbers depend on the machine.
-set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"
-mkdir -p "$here/bench/out"
-mpi=(mpirun --oversubscribe)
-[ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
-cd "$here/bench"
+source "$(dirname "$0")/mpi_env.sh"
 {
   echo "| N | method | ranks | seconds per evaluation |"
   echo "|---|---|---|---|"
