@@ -58,11 +58,12 @@ static const char cite_hardsphere[] =
 
 FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), drift_mode(BALLISTIC), overlap_mode(OVERLAP_ERROR), vmin(0.0), tc(0.0),
-    maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), ghost_depth(4.0), dtv(0.0), dtf(0.0),
-    spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr), engine(new HardSphere::EventEngine),
-    fwd(nullptr), anc(nullptr), fwd_mode(FWD_STATE), fwd_chunk(0), rbar(0.0), reach(0.0), rounds_last(0),
-    rounds_max(0), travel_max(0.0), travel_round(0.0), rmax_group(0.0), epoch_time(0.0), tnow(0.0),
-    epoch_reset(true), set_built(-1), set_nlocal(-1), comm_doubles(0.0), comm_last(0.0)
+    maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), ghost_depth(4.0),
+    dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
+    engine(new HardSphere::EventEngine), fwd(nullptr), anc(nullptr), fwd_mode(FWD_STATE),
+    fwd_chunk(0), rbar(0.0), reach(0.0), rounds_last(0), rounds_max(0), travel_max(0.0),
+    travel_round(0.0), rmax_group(0.0), epoch_time(0.0), tnow(0.0), epoch_reset(true),
+    set_built(-1), set_nlocal(-1), comm_doubles(0.0), comm_last(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_hardsphere);
   gravity[0] = gravity[1] = gravity[2] = 0.0;
@@ -107,8 +108,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere shell", error);
       shell = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(shell > 0.0) || shell > 100.0)
-        error->all(FLERR, iarg + 1, "Fix nve/hardsphere shell = {} must be > 0 and <= 100",
-                   shell);
+        error->all(FLERR, iarg + 1, "Fix nve/hardsphere shell = {} must be > 0 and <= 100", shell);
       iarg += 2;
     } else if (strcmp(arg[iarg], "parallel") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere parallel", error);
@@ -243,20 +243,22 @@ void FixNVEHardsphere::init()
       }
     double in[2] = {rmax, vmax}, out[2];
     MPI_Allreduce(in, out, 2, MPI_DOUBLE, MPI_MAX, world);
-    const double g = std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] +
-                               gravity[2] * gravity[2]);
+    const double g =
+        std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1] + gravity[2] * gravity[2]);
     const double travel = std::max(out[0], 4.0 * out[1] * update->dt + g * update->dt * update->dt);
     // deeper ghost layers let a rank's own view of its ghosts be right more often (fewer
     // replays): at least ghost_depth largest diameters
-    const double need = std::max(2.0 * out[0] + 2.0 * std::max(travel, travel_max),
-                                 ghost_depth * 2.0 * out[0]) +
+    const double need =
+        std::max(2.0 * out[0] + 2.0 * std::max(travel, travel_max), ghost_depth * 2.0 * out[0]) +
         neighbor->skin;
     if (need > comm->cutghostuser) {
       comm->cutghostuser = need;
       if (comm->me == 0)
-        utils::logmesg(lmp, "Fix nve/hardsphere {}: ghost atoms out to {:.6g} (comm_modify "
-                            "cutoff) so that spheres of other ranks within reach of a step are "
-                            "seen\n", id, need);
+        utils::logmesg(lmp,
+                       "Fix nve/hardsphere {}: ghost atoms out to {:.6g} (comm_modify "
+                       "cutoff) so that spheres of other ranks within reach of a step are "
+                       "seen\n",
+                       id, need);
     }
   }
 }
@@ -510,7 +512,9 @@ void FixNVEHardsphere::gather_local()
     }
     // engine order: by atom ID, then image (so that simultaneous events are taken in the same
     // order on every rank)
-    auto img = [&](int i, int d) { return static_cast<int>(fwd[i][3 + d]); };
+    auto img = [&](int i, int d) {
+      return static_cast<int>(fwd[i][3 + d]);
+    };
     std::sort(eng_atom.begin(), eng_atom.end(), [&](int a, int b) {
       if (atom->tag[a] != atom->tag[b]) return atom->tag[a] < atom->tag[b];
       for (int d = 0; d < 3; d++)
@@ -563,9 +567,9 @@ void FixNVEHardsphere::gather_local()
   std::vector<tagint> sig(2 * (size_t) n);
   for (int e = 0; e < n; e++) {
     sig[2 * e] = engine->tag[e];
-    sig[2 * e + 1] = (tagint) ((engine->image[3 * e] + 512) * 1048576 +
-                               (engine->image[3 * e + 1] + 512) * 1024 +
-                               engine->image[3 * e + 2] + 512);
+    sig[2 * e + 1] =
+        (tagint) ((engine->image[3 * e] + 512) * 1048576 + (engine->image[3 * e + 1] + 512) * 1024 +
+                  engine->image[3 * e + 2] + 512);
   }
   if (epoch_reset)
     engine->invalidate();
@@ -576,9 +580,11 @@ void FixNVEHardsphere::gather_local()
     size_t j = 0;
     for (int k = 0; k < n; k++) {
       const tagint a = sig[2 * k], b = sig[2 * k + 1];
-      while (j < nold && (engine_sig[2 * j] < a || (engine_sig[2 * j] == a && engine_sig[2 * j + 1] < b)))
+      while (j < nold &&
+             (engine_sig[2 * j] < a || (engine_sig[2 * j] == a && engine_sig[2 * j + 1] < b)))
         j++;
-      if (j < nold && engine_sig[2 * j] == a && engine_sig[2 * j + 1] == b) old_of_new[k] = (int) j++;
+      if (j < nold && engine_sig[2 * j] == a && engine_sig[2 * j + 1] == b)
+        old_of_new[k] = (int) j++;
     }
     engine->remap(old_of_new);
   }
@@ -707,8 +713,8 @@ void FixNVEHardsphere::exchange_histories()
   for (int i = nlocal; i < nall; i++) auth[i].clear();
   fwd_mode = FWD_HISTORY;
   if (uses_ghosts())
-  for (fwd_chunk = 0; fwd_chunk * HCHUNK < kall; fwd_chunk++)
-    comm->forward_comm(this, 1 + HCHUNK * NHIST);
+    for (fwd_chunk = 0; fwd_chunk * HCHUNK < kall; fwd_chunk++)
+      comm->forward_comm(this, 1 + HCHUNK * NHIST);
 }
 
 // The earliest time, over all ranks, at which a ghost that could have touched one of a
@@ -844,8 +850,8 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
   const double travel = travel_round;
 
   double sums[9] = {(double) st.collisions, (double) st.source_events, st.dissipated,
-                    (double) st.vmin_hits,  (double) st.tc_hits,        (double) st.cap_hits,
-                    (double) st.expansions, (double) st.script_events,  comm_doubles};
+                    (double) st.vmin_hits,  (double) st.tc_hits,       (double) st.cap_hits,
+                    (double) st.expansions, (double) st.script_events, comm_doubles};
   double all[9];
   MPI_Allreduce(sums, all, 9, MPI_DOUBLE, MPI_SUM, world);
   comm_last = all[8];
@@ -880,8 +886,8 @@ void FixNVEHardsphere::check_reach(bool at_setup)
                "ghost atoms reach {:.6g} beyond the skin but twice the largest radius plus "
                "twice the farthest travel in a step is {:.6g}; use comm_modify cutoff {:.6g} or "
                "more, or a shorter time step",
-               at_setup ? "at setup," : fmt::format("at step {},", update->ntimestep), reach,
-               need, need + neighbor->skin);
+               at_setup ? "at setup," : fmt::format("at step {},", update->ntimestep), reach, need,
+               need + neighbor->skin);
 }
 
 void FixNVEHardsphere::check_overlaps()
@@ -984,23 +990,23 @@ void FixNVEHardsphere::initial_integrate(int vflag)
     domain_step(st);
     scatter();
   } else {
-  // drift with collisions; predictions are kept from step to step and started afresh every
-  // REFRESH steps (bounding the engine's internal clock) and after every restart file written
-  if (update->ntimestep % REFRESH == 0) engine->invalidate();
-  gather();
-  // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
-  st = engine->step(dtv, gdrift, current_time() - dtv);
-  if (st.aborted) {
-    const int s = st.max_events_index;
-    error->all(FLERR,
-               "Fix nve/hardsphere: more than {:.0f} events in one step at step {} "
-               "(sphere at {:.6g} {:.6g} {:.6g} had {} events): reduce the time step or raise "
-               "vmin/tc",
-               engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep,
-               s >= 0 ? engine->x[3 * s] : 0.0, s >= 0 ? engine->x[3 * s + 1] : 0.0,
-               s >= 0 ? engine->x[3 * s + 2] : 0.0, s >= 0 ? engine->events[s] : 0);
-  }
-  scatter();
+    // drift with collisions; predictions are kept from step to step and started afresh every
+    // REFRESH steps (bounding the engine's internal clock) and after every restart file written
+    if (update->ntimestep % REFRESH == 0) engine->invalidate();
+    gather();
+    // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
+    st = engine->step(dtv, gdrift, current_time() - dtv);
+    if (st.aborted) {
+      const int s = st.max_events_index;
+      error->all(FLERR,
+                 "Fix nve/hardsphere: more than {:.0f} events in one step at step {} "
+                 "(sphere at {:.6g} {:.6g} {:.6g} had {} events): reduce the time step or raise "
+                 "vmin/tc",
+                 engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep,
+                 s >= 0 ? engine->x[3 * s] : 0.0, s >= 0 ? engine->x[3 * s + 1] : 0.0,
+                 s >= 0 ? engine->x[3 * s + 2] : 0.0, s >= 0 ? engine->events[s] : 0);
+    }
+    scatter();
   }
 
   step_stats[0] = st.collisions;
@@ -1052,10 +1058,19 @@ void FixNVEHardsphere::final_integrate()
 
 double FixNVEHardsphere::compute_vector(int n)
 {
-  const double values[13] = {step_stats[0], totals[0], step_stats[1], totals[1],
-                             step_stats[2], step_stats[3], totals[2], totals[3],
-                             totals[4],     totals[5],     (double) rounds_last,
-                             (double) rounds_max, comm_last * sizeof(double)};
+  const double values[13] = {step_stats[0],
+                             totals[0],
+                             step_stats[1],
+                             totals[1],
+                             step_stats[2],
+                             step_stats[3],
+                             totals[2],
+                             totals[3],
+                             totals[4],
+                             totals[5],
+                             (double) rounds_last,
+                             (double) rounds_max,
+                             comm_last * sizeof(double)};
   return (n >= 0 && n < 13) ? values[n] : 0.0;
 }
 

@@ -76,7 +76,7 @@ class FixNVEHardsphere : public Fix {
   int maxevents;
   double shell;    // neighbour-shell margin in mean radii
   int parallel_mode;
-  int maxrounds;    // domain mode: most replay rounds of one step
+  int maxrounds;         // domain mode: most replay rounds of one step
   double ghost_depth;    // domain mode: ghost atoms out to at least this many largest diameters
   static constexpr int REFRESH = 1000;    // steps between fresh starts of the predictions
   double dtv, dtf;
@@ -96,30 +96,30 @@ class FixNVEHardsphere : public Fix {
   double totals[NTOTALS];    // collisions, source events, dissipated, vmin, tc, cap, expansions
 
   // domain mode
-  static constexpr int NFWD = 17;    // anchor x3, image3, anchor v3, omega3, last coll., anchor t,
-                                     // periodic crossings of the forward3
-  static constexpr int NANC = 16;    // anchor t, x3, v3; x3, v3 handed out; wraps by LAMMPS3
-  static constexpr int HCHUNK = 4;     // history events per atom in one forward communication
-  static constexpr int NHIST = 14;     // t, x3, v3, w3, partner, image3
-  double **fwd;                        // per atom (owned and ghost): forwarded state
-  double **anc;                        // per owned atom: its anchor (NaN: none yet)
+  static constexpr int NFWD = 17;     // anchor x3, image3, anchor v3, omega3, last coll., anchor t,
+                                      // periodic crossings of the forward3
+  static constexpr int NANC = 16;     // anchor t, x3, v3; x3, v3 handed out; wraps by LAMMPS3
+  static constexpr int HCHUNK = 4;    // history events per atom in one forward communication
+  static constexpr int NHIST = 14;    // t, x3, v3, w3, partner, image3
+  double **fwd;                       // per atom (owned and ghost): forwarded state
+  double **anc;                       // per owned atom: its anchor (NaN: none yet)
   int fwd_mode, fwd_chunk;
-  double rbar;                         // (smallest + largest radius) / 2 of the group
-  double reach;                        // ghost atoms present out to this distance
-  std::vector<int> eng_atom;           // engine index -> local atom index
-  std::vector<int> atom_eng;           // local atom index -> engine index (-1 none)
-  std::vector<tagint> owned_tags;      // sorted
+  double rbar;                                 // (smallest + largest radius) / 2 of the group
+  double reach;                                // ghost atoms present out to this distance
+  std::vector<int> eng_atom;                   // engine index -> local atom index
+  std::vector<int> atom_eng;                   // local atom index -> engine index (-1 none)
+  std::vector<tagint> owned_tags;              // sorted
   std::vector<double> x0, v0, w0, lc0, at0;    // the engine's input at the start of the step
   std::vector<double> xs0;                     // positions at the start of the step
   std::vector<tagint> engine_sig;              // the engine's spheres at the last step
-  std::vector<std::vector<double>> auth;  // per ghost atom: its owner's history (packed)
+  std::vector<std::vector<double>> auth;       // per ghost atom: its owner's history (packed)
   int rounds_last, rounds_max;
   double travel_max, travel_round;
   double own_lo[3], own_hi[3];    // box of this rank's spheres at the step start
-  double rmax_group;    // largest radius in the group
-  double epoch_time, tnow;    // domain mode: the engine's epoch; the step start relative to it
-  bool epoch_reset;           // start the epoch anew at the next step
-  bigint set_built;           // neighbor build step of the engine's sphere set
+  double rmax_group;              // largest radius in the group
+  double epoch_time, tnow;        // domain mode: the engine's epoch; the step start relative to it
+  bool epoch_reset;               // start the epoch anew at the next step
+  bigint set_built;               // neighbor build step of the engine's sphere set
   int set_nlocal;
   double comm_doubles, comm_last;    // doubles packed for forward communication
 

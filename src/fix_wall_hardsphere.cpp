@@ -421,8 +421,9 @@ void FixWallHardsphere::post_integrate()
 {
   // parallel domain: each rank tallied its own spheres' contacts in the step's last round;
   // the totals are the sums over the ranks
-  auto *nvef = attached.empty() ? nullptr
-                                : dynamic_cast<FixNVEHardsphere *>(modify->get_fix_by_id(attached[0]));
+  auto *nvef = attached.empty()
+      ? nullptr
+      : dynamic_cast<FixNVEHardsphere *>(modify->get_fix_by_id(attached[0]));
   if (nvef && nvef->decomposed() && !wall->hits_step.empty()) {
     const int ns = static_cast<int>(wall->hits_step.size());
     std::vector<double> in(4 * ns), out(4 * ns);

@@ -15,7 +15,6 @@
 
 namespace HardSphere {
 
-
 bool CoeffTable::any_rough() const
 {
   for (int i = 1; i <= ntypes; i++)
@@ -101,8 +100,8 @@ double EventEngine::memory_bytes() const
   for (const auto &l : nb_) b += static_cast<double>(l.capacity() * sizeof(Neighbour));
   b += static_cast<double>((x.capacity() + v.capacity() + w.capacity() + radius.capacity() +
                             mass.capacity() + last_collision.capacity() + c_.capacity() +
-                            xout_.capacity() + vout_.capacity() + pt_.capacity() +
-                            st_.capacity() + key_.capacity()) *
+                            xout_.capacity() + vout_.capacity() + pt_.capacity() + st_.capacity() +
+                            key_.capacity()) *
                            sizeof(double));
   b += static_cast<double>((type.capacity() + mask.capacity() + events.capacity() +
                             shift_.capacity() + pj_.capacity() + swhich_.capacity() +
@@ -213,8 +212,7 @@ void EventEngine::link(int i)
     if (j == i) return;
     const double s = ri + radius[j] + 2.0 * delta_;
     double d[3];
-    for (int q = 0; q < 3; q++)
-      d[q] = c_[3 * j + q] + soff_[3 * j + q] + k[q] * len_[q] - ci[q];
+    for (int q = 0; q < 3; q++) d[q] = c_[3 * j + q] + soff_[3 * j + q] + k[q] * len_[q] - ci[q];
     if (dot3(d, d) >= s * s) return;
     int kk[3] = {k[0], k[1], k[2]};
     if (local_)    // the grid's own periodic images plus those of the ghost copies
@@ -303,23 +301,23 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
   const double ri = radius[i], ti = sp_[i].texit;
   const bool si = scripted(i);
   if (!voided(i))
-  for (const Neighbour &e : nb_[i]) {
-    if (e.j == skip && e.img == skip_img) continue;
-    const int j = e.j;
-    if (si && scripted_[j]) continue;    // both follow their owners' histories
-    if (voided(j)) continue;
-    const double sigma = ri + radius[j];
-    double tc = first(i, j) ? pair_time(i, j, e.img, sigma)
-                            : pair_time(j, i, negate_image(e.img), sigma);
-    if (tc < 0.0) continue;
-    tc = std::max(tc, t);    // overlapping and approaching now
-    if (tc >= ti || tc >= sp_[j].texit) tc = 1e300;
-    if (tc < best || (tc == best && bj >= 0 && j < bj)) {
-      best = tc;
-      bj = j;
-      bimg = e.img;
+    for (const Neighbour &e : nb_[i]) {
+      if (e.j == skip && e.img == skip_img) continue;
+      const int j = e.j;
+      if (si && scripted_[j]) continue;    // both follow their owners' histories
+      if (voided(j)) continue;
+      const double sigma = ri + radius[j];
+      double tc = first(i, j) ? pair_time(i, j, e.img, sigma)
+                              : pair_time(j, i, negate_image(e.img), sigma);
+      if (tc < 0.0) continue;
+      tc = std::max(tc, t);    // overlapping and approaching now
+      if (tc >= ti || tc >= sp_[j].texit) tc = 1e300;
+      if (tc < best || (tc == best && bj >= 0 && j < bj)) {
+        best = tc;
+        bj = j;
+        bimg = e.img;
+      }
     }
-  }
   pt_[i] = best;
   pj_[i] = best < 1e300 ? bj : -1;
   pimg_[i] = bimg;
@@ -570,8 +568,8 @@ void EventEngine::collide_source(int i, int s, StepStats &st)
   c.spin = params_.spin;
   c.capped = events[i] >= params_.max_events_particle;
   c.tc_recent = params_.tc > 0.0 && epoch_ + t - last_collision[i] < params_.tc;
-  const SourceResult res = sources_[s]->resolve(i, t, swhich_[k], sp_[i].x, sp_[i].v,
-                                                &w[3 * i], mass[i], radius[i], c);
+  const SourceResult res =
+      sources_[s]->resolve(i, t, swhich_[k], sp_[i].x, sp_[i].v, &w[3 * i], mass[i], radius[i], c);
   if (tally) {
     st.dissipated += res.dissipated;
     if (res.guard == 1) st.vmin_hits++;
@@ -747,8 +745,8 @@ void EventEngine::remap(const std::vector<int> &old_of_new)
     if (old_of_new[k] >= 0) new_of_old[old_of_new[k]] = k;
 
   std::vector<Sphere> sp2(nn);
-  std::vector<double> c2(3 * static_cast<size_t>(nn)), pt2(nn, 1e300), st2(static_cast<size_t>(nn) * ns_, 1e300),
-      wp2(3 * static_cast<size_t>(nn), 0.0);
+  std::vector<double> c2(3 * static_cast<size_t>(nn)), pt2(nn, 1e300),
+      st2(static_cast<size_t>(nn) * ns_, 1e300), wp2(3 * static_cast<size_t>(nn), 0.0);
   std::vector<uint32_t> count2(nn, 0), pcount2(nn, 0);
   std::vector<int> pj2(nn, -1), sw2(static_cast<size_t>(nn) * ns_, 0);
   std::vector<int64_t> pimg2(nn, 0);
@@ -868,37 +866,37 @@ void EventEngine::rebase(double t, StepStats &st)
       dirty_.push_back(i);
     }
   } else
-  for (int i = 0; i < n; i++) {
-    const double *xi = &x[3 * i], *vi = &v[3 * i], *xo = &xout_[3 * i], *vo = &vout_[3 * i];
-    bool moved = false;
-    for (int d = 0; d < 3; d++) {
-      if (xi[d] == xo[d]) continue;
-      if (len_[d] > 0.0) {
-        // wrapped through a periodic boundary: only the image the sphere is handed out in
-        // changes, the engine's own state (and so the dynamics) does not
-        const double k = std::round((xi[d] - xo[d]) / len_[d]);
-        if (k != 0.0 &&
-            std::fabs(xi[d] - xo[d] - k * len_[d]) <= 1e-12 * (std::fabs(xo[d]) + len_[d])) {
-          shift_[3 * i + d] += static_cast<int>(k);
-          continue;
-        }
-      }
-      moved = true;
-    }
-    if (!moved && vi[0] == vo[0] && vi[1] == vo[1] && vi[2] == vo[2]) continue;
-    dirty_.push_back(i);
-    if (moved) {
+    for (int i = 0; i < n; i++) {
+      const double *xi = &x[3 * i], *vi = &v[3 * i], *xo = &xout_[3 * i], *vo = &vout_[3 * i];
+      bool moved = false;
       for (int d = 0; d < 3; d++) {
-        sp_[i].x[d] = xi[d];
-        shift_[3 * i + d] = 0;
+        if (xi[d] == xo[d]) continue;
+        if (len_[d] > 0.0) {
+          // wrapped through a periodic boundary: only the image the sphere is handed out in
+          // changes, the engine's own state (and so the dynamics) does not
+          const double k = std::round((xi[d] - xo[d]) / len_[d]);
+          if (k != 0.0 &&
+              std::fabs(xi[d] - xo[d] - k * len_[d]) <= 1e-12 * (std::fabs(xo[d]) + len_[d])) {
+            shift_[3 * i + d] += static_cast<int>(k);
+            continue;
+          }
+        }
+        moved = true;
       }
-      sp_[i].t = t;
-    } else
-      advance(i, t);
-    for (int d = 0; d < 3; d++) sp_[i].v[d] = vi[d];
-    count_[i]++;
-    if (moved) rebuild(i, t, st);
-  }
+      if (!moved && vi[0] == vo[0] && vi[1] == vo[1] && vi[2] == vo[2]) continue;
+      dirty_.push_back(i);
+      if (moved) {
+        for (int d = 0; d < 3; d++) {
+          sp_[i].x[d] = xi[d];
+          shift_[3 * i + d] = 0;
+        }
+        sp_[i].t = t;
+      } else
+        advance(i, t);
+      for (int d = 0; d < 3; d++) sp_[i].v[d] = vi[d];
+      count_[i]++;
+      if (moved) rebuild(i, t, st);
+    }
   st.rebased += static_cast<int64_t>(dirty_.size());
   for (int i : dirty_) predict_shell(i, t);
   for (int i : dirty_) {

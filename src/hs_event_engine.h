@@ -236,7 +236,11 @@ class EventEngine {
   }
   // Local mode: start afresh at the next step from the anchors passed, keeping the epoch (event
   // times do not depend on it: a rank can start afresh alone, or replay a step).
-  void refresh() { fresh_ = true; keep_epoch_ = !first_; }
+  void refresh()
+  {
+    fresh_ = true;
+    keep_epoch_ = !first_;
+  }
   double epoch() const { return epoch_; }
   // Local mode: the sphere set changed (LAMMPS rebuilt its ghosts); sphere k of the new set was
   // sphere old_of_new[k] of the last step (-1: new). Call after filling the new set's arrays and
@@ -323,13 +327,13 @@ class EventEngine {
   struct Sphere {
     double x[3], v[3];    // lab position and velocity at local time t
     double t;
-    double texit;         // shell exit
+    double texit;    // shell exit
   };
   std::vector<Sphere> sp_;
-  std::vector<double> c_;      // shell centres (in each sphere's own frame)
-  std::vector<double> soff_;   // local mode: offset of each copy's frame (image * len)
-  std::vector<int> shift_;    // per sphere: periodic image it is handed out in
-  std::vector<uint32_t> count_;               // changes of each sphere's trajectory
+  std::vector<double> c_;          // shell centres (in each sphere's own frame)
+  std::vector<double> soff_;       // local mode: offset of each copy's frame (image * len)
+  std::vector<int> shift_;         // per sphere: periodic image it is handed out in
+  std::vector<uint32_t> count_;    // changes of each sphere's trajectory
   std::vector<std::vector<Neighbour>> nb_;
   std::vector<double> xout_, vout_;    // what the last step handed out
   std::vector<double> rprev_, mprev_;
@@ -337,10 +341,10 @@ class EventEngine {
   std::vector<int> dirty_;
   // local mode
   std::vector<std::vector<HistoryEvent>> hist_, script_;
-  std::vector<int> spos_;        // next script event of each sphere
-  std::vector<double> release_;  // when each scripted sphere moves on its own
+  std::vector<int> spos_;          // next script event of each sphere
+  std::vector<double> release_;    // when each scripted sphere moves on its own
   std::vector<char> scripted_, met_;
-  std::vector<char> void_;       // scripted spheres in conflict: ignored for the rest of the step
+  std::vector<char> void_;    // scripted spheres in conflict: ignored for the rest of the step
 
   // Each sphere's next event: the earliest of its shell exit, its contacts with the sources
   // and its earliest pair contact. Only that one sits in the event queue, an indexed binary heap
@@ -348,14 +352,14 @@ class EventEngine {
   // dropped when it comes up and the sphere's pairs are predicted again from then on: any
   // contact of the two before that is found by the partner, which predicted its own pairs
   // when it changed.
-  std::vector<double> pt_;                      // earliest pair contact
-  std::vector<int> pj_;                         //   its partner (-1 none)
-  std::vector<int64_t> pimg_;                   //   the partner's image
-  std::vector<uint32_t> pcount_;                //   the partner's count at the prediction
-  std::vector<double> st_;                      // per sphere and source: next contact
-  std::vector<int> swhich_;                     //   its sub-surface or RECHECK
-  std::vector<double> key_;                     // the next event's time
-  std::vector<int> kind_;                       //   PAIR, SHELL, a source index or NONE
+  std::vector<double> pt_;          // earliest pair contact
+  std::vector<int> pj_;             //   its partner (-1 none)
+  std::vector<int64_t> pimg_;       //   the partner's image
+  std::vector<uint32_t> pcount_;    //   the partner's count at the prediction
+  std::vector<double> st_;          // per sphere and source: next contact
+  std::vector<int> swhich_;         //   its sub-surface or RECHECK
+  std::vector<double> key_;         // the next event's time
+  std::vector<int> kind_;           //   PAIR, SHELL, a source index or NONE
   struct Slot {
     double key;
     int i;
@@ -386,8 +390,7 @@ class EventEngine {
   double script_time(int i) const
   {
     if (scripted_.empty() || !scripted_[i]) return 1e300;
-    return spos_[i] < static_cast<int>(script_[i].size()) ? script_[i][spos_[i]].t
-                                                           : release_[i];
+    return spos_[i] < static_cast<int>(script_[i].size()) ? script_[i][spos_[i]].t : release_[i];
   }
   void record(int i, double t, int64_t partner, int64_t img);
   void follow_script(int i, StepStats &st);

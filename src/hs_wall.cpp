@@ -16,7 +16,7 @@ namespace HardSphere {
 
 static constexpr int MAX_VIOLATIONS = 10;
 static constexpr int MAX_RIM_STEPS = 400;    // steps of the near-axis rim search
-static constexpr int MAX_CROSSINGS = 8;    // invalid roots passed in one search before a recheck
+static constexpr int MAX_CROSSINGS = 8;      // invalid roots passed in one search before a recheck
 
 // component of y normal to the unit vector a
 static void perp(const double *y, const double *a, double *out)

@@ -40,8 +40,9 @@ void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps, const std::s
     for (int j = 0; j < 5; j++)
       for (int k = 0; k < 5; k++)
         for (const auto &b : basis)
-          in(l, fmt::format("create_atoms 1 single {} {} {} units box", 2.0 * (i + b[0]),
-                            2.0 * (j + b[1]), 2.0 * (k + b[2])));
+          in(l,
+             fmt::format("create_atoms 1 single {} {} {} units box", 2.0 * (i + b[0]),
+                         2.0 * (j + b[1]), 2.0 * (k + b[2])));
   for (const char *c :
        {"group small id 1:500:3", "set group small type 2", "set type 1 diameter 1.0",
         "set type 2 diameter 0.7", "set type 1 density 1.9", "set type 2 density 1.9",
@@ -66,17 +67,17 @@ void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps, const std::s
 // and a lid, inside four side walls.
 void bed(LAMMPS_NS::LAMMPS *l, int nsteps)
 {
-  for (const char *c :
-       {"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
-        "region b block -6 6 -6 6 -1 3", "create_box 2 b"})
+  for (const char *c : {"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+                        "region b block -6 6 -6 6 -1 3", "create_box 2 b"})
     in(l, c);
   int id = 0;
   for (int i = 0; i < 10; i++)
     for (int j = 0; j < 10; j++) {
       id++;
-      in(l, fmt::format("create_atoms {} single {} {} {} units box", id % 4 == 0 ? 2 : 1,
-                        -4.95 + 1.1 * i + 0.02 * std::sin(id), -4.95 + 1.1 * j,
-                        0.6 + 0.05 * std::cos(3.0 * id)));
+      in(l,
+         fmt::format("create_atoms {} single {} {} {} units box", id % 4 == 0 ? 2 : 1,
+                     -4.95 + 1.1 * i + 0.02 * std::sin(id), -4.95 + 1.1 * j,
+                     0.6 + 0.05 * std::cos(3.0 * id)));
     }
   for (const char *c :
        {"set type 1 diameter 1.0", "set type 2 diameter 0.7", "set group all density 1.9",
@@ -180,7 +181,8 @@ TEST_F(DomainTest, CradleAcrossBoundariesInOneStep)
                         "processors * 1 1", "region b block 0 40 -2 2 -2 2", "create_box 1 b"})
     command(c);
   command("create_atoms 1 single 8.9 0 0 units box");
-  for (int j = 0; j < 20; j++) command(fmt::format("create_atoms 1 single {} 0 0 units box", 10.0 + 1.1 * j));
+  for (int j = 0; j < 20; j++)
+    command(fmt::format("create_atoms 1 single {} 0 0 units box", 10.0 + 1.1 * j));
   commands({"set group all diameter 1.0", "set group all mass 1.0", "velocity all set 0 0 0",
             "set atom 1 vx 2.0", "pair_style hardsphere", "pair_coeff 1 1 1.0 1.0",
             "fix hs all nve/hardsphere parallel domain", "timestep 2.0", "run 1"});
@@ -221,8 +223,8 @@ TEST_F(DomainTest, CompressedChainAcrossBoundaries)
   chain(lmp, 1e-6);
   commands({"set group all diameter 1.0", "set group all mass 1.0", "velocity all set 0 0 0",
             "set atom 1 vx 1.0", "set atom 30 vx -1.0", "pair_style hardsphere",
-            "pair_coeff 1 1 1.0 1.0", "fix hs all nve/hardsphere parallel domain",
-            "timestep 0.5", "run 4"});
+            "pair_coeff 1 1 1.0 1.0", "fix hs all nve/hardsphere parallel domain", "timestep 0.5",
+            "run 4"});
   auto s = global_state(lmp);
   // elastic and equal: the two pulses pass through each other; the end spheres leave
   EXPECT_NEAR(s[3], -1.0, 1e-12);
