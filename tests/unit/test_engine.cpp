@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -482,4 +483,162 @@ TEST(Engine, PersistentPredictionsMatchFreshOnes)
     worst = std::max(worst, std::fabs(a.w[k] - b.w[k]));
   }
   EXPECT_LT(worst, 1e-8);
+}
+
+// The domain-decomposition protocol of fix nve/hardsphere parallel domain without LAMMPS: two
+// engines in local mode own the two halves of an open rough gas and each holds the other's
+// spheres within 2 diameters as ghosts. After each step every ghost that could have touched an
+// owned sphere must have moved as its owner says; otherwise the step is replayed with the
+// ghosts following their owners' histories up to the earliest disagreement and on their own
+// after it. The agreed result must be that of one engine owning everything, to the last bit.
+TEST(Engine, TwoOwnersAgreeWithOneToTheLastBit)
+{
+  EventEngine src;
+  const double L = make_gas(src, 5, 0.2, 7, true);
+  const int n = src.n;
+  CoeffTable c = table(0.8, 0.5);
+  const double dt = 0.05, zero[3] = {0, 0, 0};
+  // the shared state: every sphere's anchor (time, x, v), spin and last collision
+  std::vector<double> at(n, 0.0), ax = src.x, av = src.v, aw = src.w, alc(n, -1e300);
+  std::vector<int> owner(n);
+  for (int i = 0; i < n; i++) owner[i] = src.x[3 * i] < 0.5 * L ? 0 : 1;
+
+  // engine e (rank r, or -1: all) holds its own spheres and, as ghosts, those within 'ghost'
+  auto load = [&](EventEngine &e, int r, double ghost, double tnow, std::vector<int> &ids) {
+    ids.clear();
+    double lo = 1e300, hi = -1e300;
+    for (int i = 0; i < n; i++)
+      if (r < 0 || owner[i] == r) {
+        const double x = ax[3 * i] + av[3 * i] * (tnow - at[i]);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    for (int i = 0; i < n; i++) {
+      const double x = ax[3 * i] + av[3 * i] * (tnow - at[i]);
+      if (r < 0 || owner[i] == r || (x > lo - ghost && x < hi + ghost)) ids.push_back(i);
+    }
+    // the engines hold their spheres in different orders: only atom IDs may order the arithmetic
+    if (r == 1) std::reverse(ids.begin(), ids.end());
+    e.resize(static_cast<int>(ids.size()));
+    for (int k = 0; k < e.n; k++) {
+      const int i = ids[k];
+      e.tag[k] = i + 1;
+      e.owned[k] = (r < 0 || owner[i] == r) ? 1 : 0;
+      e.radius[k] = 0.5;
+      e.mass[k] = 1.0;
+      e.type[k] = 1;
+      e.anchor_t[k] = at[i];
+      e.last_collision[k] = alc[i];
+      for (int d = 0; d < 3; d++) {
+        e.x[3 * k + d] = ax[3 * i + d];
+        e.v[3 * k + d] = av[3 * i + d];
+        e.w[3 * k + d] = aw[3 * i + d];
+        e.image[3 * k + d] = 0;
+      }
+    }
+  };
+  auto setup = [&](EventEngine &e) {
+    const double lo[3] = {-50, -50, -50}, hi[3] = {50 + L, 50 + L, 50 + L};
+    const bool per[3] = {false, false, false};
+    e.set_box(lo, hi, per);
+    e.set_local(true, zero);
+    e.set_mean_radius(0.5);
+    e.set_coeffs(&c);
+    EngineParams p;
+    p.spin = true;
+    e.set_params(p);
+  };
+  auto save = [&](EventEngine &e, const std::vector<int> &ids, int r) {
+    for (int k = 0; k < e.n; k++) {
+      const int i = ids[k];
+      if (r >= 0 && owner[i] != r) continue;
+      e.anchor(k, at[i], &ax[3 * i], &av[3 * i]);
+      for (int d = 0; d < 3; d++) aw[3 * i + d] = e.w[3 * k + d];
+      alc[i] = e.last_collision[k];
+    }
+  };
+
+  EventEngine ref, eng[2];
+  setup(ref);
+  setup(eng[0]);
+  setup(eng[1]);
+  const auto at0 = at, lc0 = alc;
+  const auto ax0 = ax, av0 = av, aw0 = aw;
+  // one owner for everything
+  std::vector<int> ids;
+  int64_t ncoll = 0;
+  const int nsteps = 40;
+  for (int s = 0; s < nsteps; s++) {
+    load(ref, -1, 0.0, s * dt, ids);
+    if (s == 0) ref.invalidate();
+    ncoll += ref.step(dt, nullptr, s * dt).collisions;
+    save(ref, ids, -1);
+  }
+  const auto rx = ax, rv = av, rw = aw;
+  // two owners
+  at = at0;
+  alc = lc0;
+  ax = ax0;
+  av = av0;
+  aw = aw0;
+  std::vector<int> eids[2];
+  int replayed = 0, worst_rounds = 0;
+  for (int s = 0; s < nsteps; s++) {
+    const double tnow = s * dt;
+    for (int r = 0; r < 2; r++) {
+      load(eng[r], r, 2.0, tnow, eids[r]);
+      eng[r].refresh();
+      if (s == 0) eng[r].invalidate();
+    }
+    double tau = -1.0;
+    int rounds = 0;
+    for (;;) {
+      rounds++;
+      ASSERT_LT(rounds, 50);
+      // a collision with a ghost that its script lacks is a disagreement too
+      double first = 1e300;
+      for (int r = 0; r < 2; r++)
+        first = std::min(first, eng[r].step(dt, nullptr, tnow).first_conflict);
+      // each sphere's history by its owner
+      std::vector<const std::vector<EventEngine::HistoryEvent> *> auth(n, nullptr);
+      for (int r = 0; r < 2; r++)
+        for (int k = 0; k < eng[r].n; k++)
+          if (eng[r].owned[k]) auth[eids[r][k]] = &eng[r].history(k);
+      for (int r = 0; r < 2; r++)
+        for (int k = 0; k < eng[r].n; k++) {
+          if (eng[r].owned[k]) continue;
+          const auto &h = eng[r].history(k), &a = *auth[eids[r][k]];
+          for (size_t q = 0; q < std::max(h.size(), a.size()); q++) {
+            if (q < h.size() && q < a.size() && h[q] == a[q]) continue;
+            first = std::min({first, q < h.size() ? h[q].t : 1e300, q < a.size() ? a[q].t : 1e300});
+            break;
+          }
+        }
+      if (first >= 1e300) break;
+      tau = first > tau ? first : 1e300;
+      // replay from the step start, ghosts scripted up to tau
+      for (int r = 0; r < 2; r++) {
+        load(eng[r], r, 2.0, tnow, eids[r]);
+        eng[r].refresh();
+        for (int k = 0; k < eng[r].n; k++) {
+          if (eng[r].owned[k]) continue;
+          std::vector<EventEngine::HistoryEvent> ev;
+          for (const auto &e : *auth[eids[r][k]])
+            if (e.t <= tau) ev.push_back(e);
+          eng[r].set_script(k, ev.data(), static_cast<int>(ev.size()), tau);
+        }
+      }
+    }
+    replayed += rounds > 1;
+    worst_rounds = std::max(worst_rounds, rounds);
+    for (int r = 0; r < 2; r++) save(eng[r], eids[r], r);
+  }
+  EXPECT_GT(ncoll, 100);
+  EXPECT_GT(replayed, 0);    // the replays were exercised
+  for (int k = 0; k < 3 * n; k++) {
+    ASSERT_EQ(ax[k], rx[k]) << "coordinate " << k;
+    ASSERT_EQ(av[k], rv[k]) << "velocity " << k;
+    ASSERT_EQ(aw[k], rw[k]) << "spin " << k;
+  }
+  RecordProperty("worst_rounds", worst_rounds);
 }
