@@ -35,6 +35,13 @@ foreach(np 2 4)
     ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()
 
+# parallel domain mode must give the same result on 8 ranks too (oversubscribed)
+add_test(NAME mpi8_domain
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 8 ${MPIRUN_FLAGS}
+    $<TARGET_FILE:test_styles> --gtest_filter=Domain*)
+set_tests_properties(mpi8_domain PROPERTIES LABELS mpi TIMEOUT 600
+  ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+
 # Examples whose printed result is checked against the prediction it states
 add_test(NAME example_vibrated_ball
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
