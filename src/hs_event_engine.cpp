@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <tuple>
 
 namespace HardSphere {
 
@@ -275,16 +276,30 @@ void EventEngine::predict_shell(int i, double t)
   sp_[i].texit = den > 0.0 ? t + 2.0 * rem / den : 1e300;
 }
 
-// Contact time of the pair (a, b), b in image img_ab relative to a, a first in the canonical
+// Contact time of the pair (a, b), b offset by off_ab relative to a, a first in the canonical
 // order; computed from the later of the two anchors, so that it does not depend on when it is
 // asked. Negative if none.
-double EventEngine::pair_time(int a, int b, int64_t img_ab, double sigma) const
+double EventEngine::pair_time(int a, int b, const double *off, double sigma) const
 {
-  const double t = std::max(sp_[a].t, sp_[b].t);
-  double xa[3], va[3], xb[3], vb[3], off[3];
-  state_at(a, t, xa, va);
-  state_at(b, t, xb, vb);
-  offset(img_ab, off);
+  const Sphere &pa = sp_[a], &pb = sp_[b];
+  const double t = std::max(pa.t, pb.t);
+  // the states at t as state_at gives them (the later anchor needs no arithmetic)
+  double xa[3], va[3], xb[3], vb[3];
+  for (const auto &[p, xo, vo] : {std::tie(pa, xa, va), std::tie(pb, xb, vb)}) {
+    const double h = t - p.t;
+    if (h == 0.0)
+      for (int d = 0; d < 3; d++) {
+        xo[d] = p.x[d];
+        vo[d] = p.v[d];
+      }
+    else {
+      const double hh = 0.5 * h * h;
+      for (int d = 0; d < 3; d++) {
+        xo[d] = p.x[d] + p.v[d] * h + g_[d] * hh;
+        vo[d] = p.v[d] + g_[d] * h;
+      }
+    }
+  }
   const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
   const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
   // receding pairs (the common case) need no root
@@ -307,8 +322,15 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
       if (si && scripted_[j]) continue;    // both follow their owners' histories
       if (voided(j)) continue;
       const double sigma = ri + radius[j];
-      double tc = first(i, j) ? pair_time(i, j, e.img, sigma)
-                              : pair_time(j, i, negate_image(e.img), sigma);
+      double off[3];
+      offset(e.img, off);
+      double tc;
+      if (first(i, j))
+        tc = pair_time(i, j, off, sigma);
+      else {
+        for (double &o : off) o = -o;
+        tc = pair_time(j, i, off, sigma);
+      }
       if (tc < 0.0) continue;
       tc = std::max(tc, t);    // overlapping and approaching now
       if (tc >= ti || tc >= sp_[j].texit) tc = 1e300;

@@ -385,7 +385,7 @@ class EventEngine {
   void rebuild(int i, double t, StepStats &st);
   // canonical order of a pair: whether a comes first
   bool first(int a, int b) const { return tag[a] < tag[b] || (tag[a] == tag[b] && a < b); }
-  double pair_time(int a, int b, int64_t img_ab, double sigma) const;
+  double pair_time(int a, int b, const double *off_ab, double sigma) const;
   // the next script event of sphere i, or its release
   double script_time(int i) const
   {
