@@ -61,9 +61,9 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), ghost_depth(4.0),
     dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
     engine(new HardSphere::EventEngine), fwd(nullptr), anc(nullptr), fwd_mode(FWD_STATE),
-    fwd_chunk(0), rbar(0.0), reach(0.0), rounds_last(0), rounds_max(0), travel_max(0.0),
-    travel_round(0.0), rmax_group(0.0), epoch_time(0.0), tnow(0.0), epoch_reset(true),
-    set_built(-1), set_nlocal(-1), comm_doubles(0.0), comm_last(0.0)
+    fwd_chunk(0), rbar(0.0), rounds_last(0), rounds_max(0), travel_max(0.0), travel_round(0.0),
+    rmax_group(0.0), epoch_time(0.0), tnow(0.0), epoch_reset(true), set_built(-1), set_nlocal(-1),
+    comm_doubles(0.0), comm_last(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_hardsphere);
   gravity[0] = gravity[1] = gravity[2] = 0.0;
@@ -847,8 +847,6 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
   rounds_max = std::max(rounds_max, rounds);
   epoch_reset = false;
 
-  const double travel = travel_round;
-
   double sums[9] = {(double) st.collisions, (double) st.source_events, st.dissipated,
                     (double) st.vmin_hits,  (double) st.tc_hits,       (double) st.cap_hits,
                     (double) st.expansions, (double) st.script_events, comm_doubles};
@@ -856,7 +854,7 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
   MPI_Allreduce(sums, all, 9, MPI_DOUBLE, MPI_SUM, world);
   comm_last = all[8];
   comm_doubles = 0.0;
-  double mx[2] = {(double) st.max_events, travel}, mxall[2];
+  double mx[2] = {(double) st.max_events, travel_round}, mxall[2];
   MPI_Allreduce(mx, mxall, 2, MPI_DOUBLE, MPI_MAX, world);
   st.collisions = (int64_t) all[0];
   st.source_events = (int64_t) all[1];
@@ -878,7 +876,7 @@ void FixNVEHardsphere::check_reach(bool at_setup)
   double cut = 1e300;
   const int dims = domain->dimension;
   for (int d = 0; d < dims; d++) cut = std::min(cut, comm->cutghost[d]);
-  reach = cut - neighbor->skin;
+  const double reach = cut - neighbor->skin;
   const double need = 2.0 * r + 2.0 * travel_max;
   if (need > reach)
     error->all(FLERR,

@@ -105,7 +105,6 @@ class FixNVEHardsphere : public Fix {
   double **anc;                       // per owned atom: its anchor (NaN: none yet)
   int fwd_mode, fwd_chunk;
   double rbar;                                 // (smallest + largest radius) / 2 of the group
-  double reach;                                // ghost atoms present out to this distance
   std::vector<int> eng_atom;                   // engine index -> local atom index
   std::vector<int> atom_eng;                   // local atom index -> engine index (-1 none)
   std::vector<tagint> owned_tags;              // sorted
