@@ -39,6 +39,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -164,6 +165,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   thermo_virial = 1;
   restart_global = 1;
   restart_peratom = 1;
+  create_attribute = 1;    // set_arrays() for atoms created later
   maxexchange = 1 + NANC;
   comm_forward = std::max(NFWD, 1 + HCHUNK * NHIST);
 
@@ -189,7 +191,7 @@ FixNVEHardsphere::~FixNVEHardsphere()
 
 int FixNVEHardsphere::setmask()
 {
-  return INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | PRE_NEIGHBOR;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -260,6 +262,10 @@ void FixNVEHardsphere::init()
                        "seen\n",
                        id, need);
     }
+    // the positions as they are before the run's setup (which may balance the ranks): the
+    // reference that restore_positions() sets back to
+    for (int i = 0; i < atom->nlocal; i++)
+      for (int d = 0; d < 3; d++) anc[i][7 + d] = atom->x[i][d];
   }
 }
 
@@ -1047,6 +1053,56 @@ void FixNVEHardsphere::final_integrate()
 }
 
 /* ----------------------------------------------------------------------
+   parallel domain: LAMMPS's shift balancing (balance / fix balance shift) takes every atom
+   through box coordinates and back, x -> (x - lo) / prd -> lo + prd lambda, which moves
+   positions by an ulp or so; results would then depend on when and how the run was balanced.
+   At each neighbor-list rebuild (after the atoms migrated, before forces) an owned position
+   within a few ulps of what this fix handed out (or of its periodic image, as LAMMPS wraps it)
+   is set back to it exactly, and the ghosts are updated.
+------------------------------------------------------------------------- */
+
+void FixNVEHardsphere::setup_pre_neighbor()
+{
+  restore_positions();
+}
+
+void FixNVEHardsphere::pre_neighbor()
+{
+  restore_positions();
+}
+
+void FixNVEHardsphere::restore_positions()
+{
+  if (parallel_mode != DOMAIN) return;
+  const int nlocal = atom->nlocal;
+  double **x = atom->x;
+  int *mask = atom->mask;
+  constexpr double EPS = std::numeric_limits<double>::epsilon();
+  int mine = 0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double *a = anc[i];    // (NaN where nothing was handed out: never close)
+    for (int d = 0; d < 3; d++) {
+      if (x[i][d] == a[7 + d]) continue;
+      const double L = domain->periodicity[d] ? domain->prd[d] : 0.0;
+      const double tol =
+          8.0 * EPS * (std::fabs(a[7 + d]) + std::fabs(domain->boxlo[d]) + domain->prd[d]);
+      for (const double want : {a[7 + d], a[7 + d] - L, a[7 + d] + L}) {
+        if (x[i][d] != want && std::fabs(x[i][d] - want) <= tol) {
+          x[i][d] = want;
+          mine = 1;
+          break;
+        }
+        if (x[i][d] == want || L == 0.0) break;
+      }
+    }
+  }
+  int any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any) comm->forward_comm();
+}
+
+/* ----------------------------------------------------------------------
    1 collisions this step, 2 total collisions, 3 wall events this step, 4 total wall events,
    5 max events of one sphere this step, 6 energy dissipated this step, 7 total dissipated,
    8 vmin activations, 9 TC activations, 10 maxevents activations (totals),
@@ -1141,7 +1197,8 @@ void FixNVEHardsphere::copy_arrays(int i, int j, int /*delflag*/)
 void FixNVEHardsphere::set_arrays(int i)
 {
   lastcoll[i] = NEVER;
-  anc[i][0] = std::nan("");    // no anchor yet
+  anc[i][0] = std::nan("");                                    // no anchor yet
+  for (int d = 0; d < 3; d++) anc[i][7 + d] = std::nan("");    // nothing handed out
 }
 
 // the anchor travels with the atom (parallel domain: the new owner continues from it)
@@ -1193,10 +1250,12 @@ double FixNVEHardsphere::memory_usage()
 bool FixNVEHardsphere::internal_dim(int d) const
 {
   if (d == 2 && domain->dimension == 2) return false;
-  return domain->periodicity[d] && comm->procgrid[d] == 1 && comm->style == Comm::BRICK;
+  // (a tiled decomposition may cut any dimension, except on one rank)
+  return domain->periodicity[d] &&
+      (comm->nprocs == 1 || (comm->procgrid[d] == 1 && comm->style == Comm::BRICK));
 }
 
 bool FixNVEHardsphere::uses_ghosts() const
 {
-  return comm->nprocs > 1 || comm->style != Comm::BRICK;
+  return comm->nprocs > 1;
 }

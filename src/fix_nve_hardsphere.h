@@ -34,6 +34,8 @@ class FixNVEHardsphere : public Fix {
   void init() override;
   void setup(int) override;
   void initial_integrate(int) override;
+  void setup_pre_neighbor() override;
+  void pre_neighbor() override;
   void final_integrate() override;
   void reset_dt() override;
   double compute_vector(int) override;
@@ -138,6 +140,7 @@ class FixNVEHardsphere : public Fix {
   // a periodic dimension that one rank spans: the engine handles its images
   bool internal_dim(int d) const;
   bool uses_ghosts() const;
+  void restore_positions();
   void gather();
   void scatter();
   void check_overlaps();

@@ -38,7 +38,7 @@ endforeach()
 # parallel domain mode must give the same result on 8 ranks too (oversubscribed)
 add_test(NAME mpi8_domain
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 8 ${MPIRUN_FLAGS}
-    $<TARGET_FILE:test_styles> --gtest_filter=Domain*)
+    $<TARGET_FILE:test_styles> --gtest_filter=Domain*:Balance*)
 set_tests_properties(mpi8_domain PROPERTIES LABELS mpi TIMEOUT 600
   ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
 

@@ -7,6 +7,8 @@
 #include "hs_testing.h"
 
 #include "atom.h"
+#include "comm.h"
+#include "domain.h"
 #include "fix.h"
 #include "modify.h"
 
@@ -51,7 +53,13 @@ void gas(LAMMPS_NS::LAMMPS *l, const std::string &mode, int nsteps, const std::s
         "pair_style hardsphere", "pair_coeff 1 1 0.8 0.5", "pair_coeff 2 2 0.95 -0.4",
         "pair_coeff 1 2 0.9 0.2"})
     in(l, c);
-  if (!extra.empty()) in(l, extra);
+  // extra: commands, one per line
+  for (size_t a = 0; a < extra.size();) {
+    size_t b = extra.find('\n', a);
+    if (b == std::string::npos) b = extra.size();
+    if (b > a) in(l, extra.substr(a, b - a));
+    a = b + 1;
+  }
   if (tiled) in(l, "balance 1.0 rcb");
   in(l, "fix hs all nve/hardsphere tc 1e-3 parallel " + mode);
   in(l, "timestep 0.02");
@@ -146,6 +154,68 @@ TEST_F(DomainTest, RcbBalancedGasIsTheSameOnAnyRankCount)
   auto mine = global_state(lmp);
   EXPECT_GT(fixvec(lmp, "hs", 2), 1000);
   EXPECT_EQ(max_abs_diff(mine, serial), 0.0);
+}
+
+// Whether this rank's subdomain differs from the one recorded, on any rank.
+bool moved(LAMMPS_NS::LAMMPS *l, const std::vector<double> &before)
+{
+  int mine = 0;
+  for (int d = 0; d < 3; d++)
+    if (l->domain->sublo[d] != before[d] || l->domain->subhi[d] != before[3 + d]) mine = 1;
+  int any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return any != 0;
+}
+
+std::vector<double> subdomain(LAMMPS_NS::LAMMPS *l)
+{
+  const double *lo = l->domain->sublo, *hi = l->domain->subhi;
+  return {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]};
+}
+
+// A gas pulled into a slab by a harmonic force along x, rebalanced during the run by fix
+// balance (RCB cuts on a tiled decomposition, or shifted brick planes): atoms change ranks with
+// their anchors at every rebalance, and the result stays the serial one to the last bit.
+// (The force depends on the wrapped x: neighbor lists are rebuilt, and atoms wrapped, at every
+// step, so that it does not depend on when fix balance forces a rebuild.)
+const char *TRAP = "neigh_modify every 1 delay 0 check no\nvariable fx atom -1.5*(x-3.5)\n"
+                   "fix trap all addforce v_fx 0.0 0.0";
+
+class BalanceTest : public DomainTest {
+ protected:
+  // The trapped gas, 200 steps, once serially without balancing and once here with fix
+  // balance 'bal': the largest difference of the final states, and whether the subdomains moved.
+  std::pair<double, bool> run_balanced(const std::string &bal, bool tiled)
+  {
+    auto *ref = serial_reference();
+    gas(ref, "domain", 0, TRAP);
+    in(ref, "run 200");
+    auto serial = global_state(ref);
+    delete ref;
+    create();
+    gas(lmp, "domain", 0, std::string(TRAP) + "\nfix bal all balance 20 1.0 " + bal, tiled);
+    const auto start = subdomain(lmp);
+    command("run 200");
+    EXPECT_GT(fixvec(lmp, "hs", 2), 2000);
+    return {max_abs_diff(global_state(lmp), serial), moved(lmp, start)};
+  }
+};
+
+TEST_F(BalanceTest, FixBalanceRcbGasIsTheSameOnAnyRankCount)
+{
+  const auto [diff, cuts_moved] = run_balanced("rcb", true);
+  EXPECT_EQ(diff, 0.0);
+  if (nprocs() > 1) EXPECT_TRUE(cuts_moved);    // the cuts followed the atoms
+}
+
+// Shift balancing moves every atom by an ulp or so (LAMMPS converts to box coordinates and
+// back): the fix sets the positions back, else this differs by about 1 after 300 steps.
+TEST_F(BalanceTest, FixBalanceShiftGasIsTheSameOnAnyRankCount)
+{
+  const auto [diff, planes_moved] = run_balanced("shift x 10 1.0", false);
+  EXPECT_EQ(diff, 0.0);
+  // the planes move when x is split among the ranks
+  if (lmp->comm->procgrid[0] > 1) EXPECT_TRUE(planes_moved);
 }
 
 TEST_F(DomainTest, VibratedBedIsTheSameOnAnyRankCount)
