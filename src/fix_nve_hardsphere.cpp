@@ -544,57 +544,43 @@ void FixNVEHardsphere::gather_local()
       }
   const int n = static_cast<int>(eng_atom.size());
   engine->resize(n);
-  for (int e = 0; e < n; e++) {
-    const int i = eng_atom[e];
-    const double *f = fwd[i];
-    engine->tag[e] = atom->tag[i];
-    engine->type[e] = atom->type[i];
-    for (int d = 0; d < 3; d++) {
-      engine->x[3 * e + d] = f[d];
-      engine->image[3 * e + d] = static_cast<int>(f[3 + d]);
-      engine->v[3 * e + d] = f[6 + d];
-      engine->w[3 * e + d] = f[9 + d];
-    }
-    engine->anchor_t[e] = f[13];
-    engine->radius[e] = atom->radius[i];
-    engine->mass[e] = atom->rmass[i];
-    engine->last_collision[e] = f[12];
-    engine->mask[e] = mask[i];
-    engine->owned[e] = i < nlocal ? 1 : 0;
-  }
-  // where each sphere is at the start of the step
-  xs0.resize(3 * (size_t) n);
-  for (int e = 0; e < n; e++) {
+  const bool new_images = fill_engine(true);
+  // where each sphere is at the start of the step (for the ghosts' relevance)
+  xs0.resize(uses_ghosts() ? 3 * (size_t) n : 0);
+  for (int e = 0; e < n && uses_ghosts(); e++) {
     const double h = tnow - engine->anchor_t[e];
     for (int d = 0; d < 3; d++)
       xs0[3 * e + d] = engine->x[3 * e + d] + engine->v[3 * e + d] * h + 0.5 * gdrift[d] * h * h;
   }
-  // the set of spheres (and their order) changed: start afresh from the anchors
-  std::vector<tagint> sig(2 * (size_t) n);
-  for (int e = 0; e < n; e++) {
-    sig[2 * e] = engine->tag[e];
-    sig[2 * e + 1] =
-        (tagint) ((engine->image[3 * e] + 512) * 1048576 + (engine->image[3 * e + 1] + 512) * 1024 +
-                  engine->image[3 * e + 2] + 512);
-  }
-  if (epoch_reset)
-    engine->invalidate();
-  else if (sig != engine_sig) {
-    // both lists are in engine order (atom ID, then image): match them in one pass
-    std::vector<int> old_of_new(n, -1);
-    const size_t nold = engine_sig.size() / 2;
-    size_t j = 0;
-    for (int k = 0; k < n; k++) {
-      const tagint a = sig[2 * k], b = sig[2 * k + 1];
-      while (j < nold &&
-             (engine_sig[2 * j] < a || (engine_sig[2 * j] == a && engine_sig[2 * j + 1] < b)))
-        j++;
-      if (j < nold && engine_sig[2 * j] == a && engine_sig[2 * j + 1] == b)
-        old_of_new[k] = (int) j++;
+  // the set of spheres (or their order) changed: the engine maps its old spheres onto the new
+  // (a fresh anchor resets its atom's wrap count, so the images of a set can change too)
+  if (!same_set || new_images) {
+    std::vector<tagint> sig(2 * (size_t) n);
+    for (int e = 0; e < n; e++) {
+      sig[2 * e] = engine->tag[e];
+      sig[2 * e + 1] =
+          (tagint) ((engine->image[3 * e] + 512) * 1048576 +
+                    (engine->image[3 * e + 1] + 512) * 1024 + engine->image[3 * e + 2] + 512);
     }
-    engine->remap(old_of_new);
+    if (epoch_reset)
+      engine->invalidate();
+    else if (sig != engine_sig) {
+      // both lists are in engine order (atom ID, then image): match them in one pass
+      std::vector<int> old_of_new(n, -1);
+      const size_t nold = engine_sig.size() / 2;
+      size_t j = 0;
+      for (int k = 0; k < n; k++) {
+        const tagint a = sig[2 * k], b = sig[2 * k + 1];
+        while (j < nold &&
+               (engine_sig[2 * j] < a || (engine_sig[2 * j] == a && engine_sig[2 * j + 1] < b)))
+          j++;
+        if (j < nold && engine_sig[2 * j] == a && engine_sig[2 * j + 1] == b)
+          old_of_new[k] = (int) j++;
+      }
+      engine->remap(old_of_new);
+    }
+    engine_sig.swap(sig);
   }
-  engine_sig.swap(sig);
   double lo[3], hi[3], len[3];
   bool per[3] = {false, false, false};
   for (int d = 0; d < 3; d++) {
@@ -605,12 +591,41 @@ void FixNVEHardsphere::gather_local()
   }
   engine->set_box(lo, hi, per);
   engine->set_local(true, len);
+  engine->set_record(uses_ghosts());
   engine->set_mean_radius(rbar);
-  x0 = engine->x;
-  v0 = engine->v;
-  w0 = engine->w;
-  lc0 = engine->last_collision;
-  at0 = engine->anchor_t;
+}
+
+// The engine's input from the anchors in fwd (this rank's spheres and the ghosts'); with all,
+// also their other attributes. Returns whether an image differs from the engine's last.
+bool FixNVEHardsphere::fill_engine(bool all)
+{
+  bool changed = false;
+  const int nlocal = atom->nlocal, n = static_cast<int>(eng_atom.size());
+  const bool internal[3] = {internal_dim(0), internal_dim(1), internal_dim(2)};
+  for (int e = 0; e < n; e++) {
+    const int i = eng_atom[e];
+    const double *f = fwd[i];
+    for (int d = 0; d < 3; d++) {
+      engine->x[3 * e + d] = f[d];
+      // (in periodic dimensions that the engine handles itself a sphere keeps its anchor's
+      // frame through LAMMPS's wraps: the engine finds the nearest images by itself)
+      const int img = internal[d] ? 0 : static_cast<int>(f[3 + d]);
+      if (engine->image[3 * e + d] != img) changed = true;
+      engine->image[3 * e + d] = img;
+      engine->v[3 * e + d] = f[6 + d];
+      engine->w[3 * e + d] = f[9 + d];
+    }
+    engine->anchor_t[e] = f[13];
+    engine->last_collision[e] = f[12];
+    if (!all) continue;
+    engine->tag[e] = atom->tag[i];
+    engine->type[e] = atom->type[i];
+    engine->radius[e] = atom->radius[i];
+    engine->mass[e] = atom->rmass[i];
+    engine->mask[e] = atom->mask[i];
+    engine->owned[e] = i < nlocal ? 1 : 0;
+  }
+  return changed;
 }
 
 static void pack_event(const HardSphere::EventEngine::HistoryEvent &e, double *b)
@@ -745,6 +760,7 @@ double FixNVEHardsphere::first_disagreement(double conflict)
       // distance of the ghost's start (in its image) from the box of our spheres
       double d2 = 0.0;
       for (int d = 0; d < 3; d++) {
+        if (internal_dim(d)) continue;    // this rank spans the dimension
         const double c = xs0[3 * e + d] + engine->image[3 * e + d] * domain->prd[d];
         const double g = std::max(0.0, std::max(own_lo[d] - c, c - own_hi[d]));
         d2 += g * g;
@@ -792,7 +808,8 @@ double FixNVEHardsphere::own_travel() const
     if (!engine->owned[e]) continue;
     double tp = tnow, s = 0.0;
     double vs[3];
-    for (int d = 0; d < 3; d++) vs[d] = v0[3 * e + d] + gdrift[d] * (tnow - at0[e]);
+    const double *f = fwd[eng_atom[e]];    // the anchor: v at f[6..8], t at f[13]
+    for (int d = 0; d < 3; d++) vs[d] = f[6 + d] + gdrift[d] * (tnow - f[13]);
     const double *vp = vs;
     for (const auto &ev : engine->history(e)) {
       const double h = ev.t - tp;
@@ -819,11 +836,7 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
   for (;;) {
     rounds++;
     if (rounds > 1) {
-      engine->x = x0;
-      engine->v = v0;
-      engine->w = w0;
-      engine->last_collision = lc0;
-      engine->anchor_t = at0;
+      fill_engine(false);
       engine->refresh();
       set_ghost_scripts(tau);
     }
@@ -835,6 +848,7 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
                  "Fix nve/hardsphere: more than {:.0f} events on a rank in one step at step {}: "
                  "reduce the time step or raise vmin/tc",
                  engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep);
+    if (!uses_ghosts()) break;    // nothing to agree on
     exchange_histories();
     // (a collision with a ghost that its owner did not see is a disagreement too)
     const double first = first_disagreement(st.first_conflict);
@@ -872,7 +886,7 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
   st.script_events = (int64_t) all[7];
   st.max_events = (int) mxall[0];
   travel_max = std::max(travel_max, mxall[1]);
-  check_reach(false);
+  if (uses_ghosts()) check_reach(false);
 }
 
 // Ghost atoms must reach twice the largest radius plus twice the farthest travel in a step.

@@ -106,14 +106,13 @@ class FixNVEHardsphere : public Fix {
   double **fwd;                       // per atom (owned and ghost): forwarded state
   double **anc;                       // per owned atom: its anchor (NaN: none yet)
   int fwd_mode, fwd_chunk;
-  double rbar;                                 // (smallest + largest radius) / 2 of the group
-  std::vector<int> eng_atom;                   // engine index -> local atom index
-  std::vector<int> atom_eng;                   // local atom index -> engine index (-1 none)
-  std::vector<tagint> owned_tags;              // sorted
-  std::vector<double> x0, v0, w0, lc0, at0;    // the engine's input at the start of the step
-  std::vector<double> xs0;                     // positions at the start of the step
-  std::vector<tagint> engine_sig;              // the engine's spheres at the last step
-  std::vector<std::vector<double>> auth;       // per ghost atom: its owner's history (packed)
+  double rbar;                              // (smallest + largest radius) / 2 of the group
+  std::vector<int> eng_atom;                // engine index -> local atom index
+  std::vector<int> atom_eng;                // local atom index -> engine index (-1 none)
+  std::vector<tagint> owned_tags;           // sorted
+  std::vector<double> xs0;                  // positions at the start of the step
+  std::vector<tagint> engine_sig;           // the engine's spheres at the last step
+  std::vector<std::vector<double>> auth;    // per ghost atom: its owner's history (packed)
   int rounds_last, rounds_max;
   double travel_max, travel_round;
   double own_lo[3], own_hi[3];    // box of this rank's spheres at the step start
@@ -141,6 +140,7 @@ class FixNVEHardsphere : public Fix {
   bool internal_dim(int d) const;
   bool uses_ghosts() const;
   void restore_positions();
+  bool fill_engine(bool all);
   void gather();
   void scatter();
   void check_overlaps();

@@ -392,7 +392,7 @@ void EventEngine::predict(int i, double t, int skip, int64_t skip_img)
 
 void EventEngine::record(int i, double t, int64_t partner, int64_t img)
 {
-  if (!local_) return;
+  if (!local_ || !record_) return;
   HistoryEvent e;
   e.t = t;
   for (int d = 0; d < 3; d++) {
@@ -418,7 +418,7 @@ void EventEngine::follow_script(int i, StepStats &st)
   last_collision[i] = epoch_ + e.t;
   count_[i]++;
   events[i]++;
-  hist_[i].push_back(e);
+  if (record_) hist_[i].push_back(e);
   st.script_events++;
 }
 

@@ -222,6 +222,8 @@ class EventEngine {
   void clear_scripts();
   bool scripted(int i) const { return !scripted_.empty() && scripted_[i]; }
   bool voided(int i) const { return local_ && void_[i]; }
+  // Local mode: record histories (default on; off when nobody reads them, e.g. one rank)
+  void set_record(bool on) { record_ = on; }
   // Local mode: sphere i's events in the last step (in time order)
   const std::vector<HistoryEvent> &history(int i) const { return hist_[i]; }
   // Local mode: whether sphere i met (had a pair event with) an owned sphere in the last step
@@ -312,6 +314,7 @@ class EventEngine {
   double lo_[3] = {0, 0, 0}, hi_[3] = {1, 1, 1};
   bool periodic_[3] = {false, false, false};
   bool local_ = false;
+  bool record_ = true;
   double plen_[3] = {0, 0, 0};    // local mode: image offsets
   double rbar_ = 0.0;
 
