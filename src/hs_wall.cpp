@@ -257,6 +257,11 @@ bool Wall::valid(const WallSurface &s, int b, const double *y, double radius, bo
 double Wall::search(const WallSurface &s, int b, double a, double end, double t, const double *x,
                     const double *v, double radius, bool &recheck) const
 {
+  if (s.kind == WallSurface::PLANE && motion.kind == WallMotion::OSCILLATE) {
+    double sn, cs;
+    plane_phase(t0_ + t - origin, sn, cs);
+    return oscillating_plane(s, a, end, t, x, v, radius, sn, cs, recheck);
+  }
   const bool poly = polynomial(s);
   double y[3], u[3], f0, f1;
   relative(s, a, t, x, v, y, u);
@@ -376,6 +381,51 @@ double Wall::search(const WallSurface &s, int b, double a, double end, double t,
   return a;
 }
 
+// First contact in [a, end) with a plane that oscillates (the shaken plates of a vibrated bed:
+// searched after nearly every event of the spheres on them). Only the component along the
+// normal matters: f = z + v_n h + g_n h^2 / 2 - B sin(omega t + phase) - R with B the amplitude
+// along the normal, searched as in search() (a plane has one branch and every zero is on it).
+double Wall::oscillating_plane(const WallSurface &s, double a, double end, double t,
+                               const double *x, const double *v, double radius, double sn0,
+                               double cs0, bool &recheck) const
+{
+  const double z = dot3(s.n, x) - dot3(s.n, s.p), vz = dot3(s.n, v), gz = dot3(s.n, g_);
+  const double B = motion.amplitude * dot3(s.n, motion.axis), om = motion.omega;
+  const double shift = t0_ - origin;
+  auto fd = [&](double tau, double &f, double &fp) {
+    const double h = tau - t;
+    double sn = sn0, cs = cs0;    // the plane's phase at t, given
+    if (tau != t) plane_phase(tau + shift, sn, cs);
+    f = z + vz * h + 0.5 * gz * h * h - B * sn - radius;
+    fp = vz + gz * h - B * cs;
+  };
+  const double M = std::fabs(gz) + std::fabs(B) * om * om;    // bounds |f''|
+  const double tol = this->tol * radius;
+  double f0, f1;
+  fd(a, f0, f1);
+  const double L = end - a;
+  if (f0 + std::min(0.0, f1) * L - 0.5 * M * L * L > 0.0) return -1.0;    // out of reach
+  if (f0 <= 0.0) {
+    if (f1 < 0.0) return a;    // closed and closing: at once
+    // closed and opening: the next contact comes after it opens
+    auto fneg = [&](double tau, double &f, double &fp) {
+      fd(tau, f, fp);
+      f = -f;
+      fp = -fp;
+    };
+    const RootSearch r = bounded_contact(fneg, a, end, M, tol);
+    if (r.recheck) {
+      recheck = true;
+      return r.t;
+    }
+    if (r.t < 0.0) return -1.0;
+    a = r.t;
+  }
+  const RootSearch r = bounded_contact(fd, a, end, M, tol);
+  if (r.recheck) recheck = true;
+  return r.t;
+}
+
 // First contact with a rim in [a, end) for a sphere near its axis, by conservative advancement
 // on the distance itself: the gap D - R shrinks no faster than V, a bound on the sphere's speed
 // relative to the rim over the interval, so a step of gap / V never passes a contact.
@@ -451,9 +501,39 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   if (mask && !((*mask)[i] & groupbit)) return -1.0;
   double best = -1.0;
   const double L = tend - t;
+  // planes at rest or oscillating: only the normal component, the plane's phase once
+  const bool still = motion.kind == WallMotion::STATIC, osc = motion.kind == WallMotion::OSCILLATE;
+  double sn0 = 0.0, cs0 = 0.0;
+  bool phase0 = false;
   for (size_t s = 0; s < surfaces.size(); s++) {
     if (!active_[s]) continue;
     const WallSurface &w = surfaces[s];
+    if (w.kind == WallSurface::PLANE && (still || osc)) {
+      // out of reach until tend: the gap's lower bound f + min(f', 0) L - M L^2 / 2 stays
+      // positive (M bounds |f''|); first with the plane anywhere in its stroke (|B|), which
+      // needs no sine
+      const double B = osc ? motion.amplitude * dot3(w.n, motion.axis) : 0.0;
+      const double M = std::fabs(dot3(w.n, g_)) + motion.accel_bound(w.n);
+      const double z = dot3(w.n, x) - dot3(w.n, w.p) - radius, vz = dot3(w.n, v);
+      const double glo = z - std::fabs(B), flo = vz - std::fabs(B) * motion.omega;
+      if (osc && glo > 0.0 && glo + std::min(flo, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+      if (osc && !phase0) {
+        plane_phase(t0_ + t - origin, sn0, cs0);
+        phase0 = true;
+      }
+      const double gp = z - B * sn0;
+      const double fp = vz - B * cs0;
+      if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
+      if (gp > 0.0 && gp + std::min(fp, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+      bool recheck = false;
+      const double tc = osc ? oscillating_plane(w, t, tend, t, x, v, radius, sn0, cs0, recheck)
+                            : contact(w, t, tend, x, v, radius, recheck);
+      if (tc >= 0.0 && (best < 0.0 || tc < best)) {
+        best = tc;
+        which = recheck ? RECHECK : static_cast<int>(s);
+      }
+      continue;
+    }
     double y[3], u[3];
     relative(w, t, t, x, v, y, u);    // the wall state is cached for contact()
     const double gp = gap_at(w, y, radius);

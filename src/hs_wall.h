@@ -31,6 +31,7 @@
 #include "hs_event_engine.h"
 #include "hs_wall_motion.h"
 
+#include <cmath>
 #include <vector>
 
 namespace HardSphere {
@@ -108,6 +109,17 @@ class Wall : public EventSource {
                  double radius, bool &recheck) const;
   double search(const WallSurface &s, int b, double a, double end, double t, const double *x,
                 const double *v, double radius, bool &recheck) const;
+  double oscillating_plane(const WallSurface &s, double a, double end, double t, const double *x,
+                           const double *v, double radius, double sn0, double cs0,
+                           bool &recheck) const;
+  // an oscillating wall's sin(omega tm + phase) and omega cos(...) at motion time tm (before the
+  // motion starts: its start, at rest), as WallMotion::state has them
+  void plane_phase(double tm, double &sn, double &cs) const
+  {
+    const double arg = motion.omega * (tm < 0.0 ? 0.0 : tm) + motion.phase;
+    sn = std::sin(arg);
+    cs = tm < 0.0 ? 0.0 : motion.omega * std::cos(arg);
+  }
   double rim_near_axis(const WallSurface &s, double a, double end, double t, const double *x,
                        const double *v, double radius, double V, bool &recheck) const;
   void note_violation(int i, int s, double depth, const double *x);
