@@ -240,6 +240,7 @@ void EventEngine::rebuild(int i, double t, StepStats &st)
   nb_[i].clear();
   double vl[3];
   state_at(i, t, &c_[3 * i], vl);
+  for (int s = 0; s < ns_; s++) gate_[static_cast<size_t>(i) * ns_ + s] = 0;
   double cs[3];
   for (int d = 0; d < 3; d++) cs[d] = c_[3 * i + d] + soff_[3 * i + d];
   grid_.insert(i, cs);
@@ -356,6 +357,13 @@ void EventEngine::predict_source(int i, int s, double t)
   int &which = swhich_[static_cast<size_t>(i) * ns_ + s];
   ts = 1e300;
   if (scripted(i)) return;    // its wall contacts are in its script
+  // a source out of reach of the sphere's shell: nothing until the shell is rebuilt
+  char &gate = gate_[static_cast<size_t>(i) * ns_ + s];
+  if (!gate) gate = sources_[s]->may_reach(&c_[3 * i], radius[i], delta_) ? 1 : 2;
+  if (gate == 2) {
+    which = GATED;
+    return;
+  }
   const double a = sp_[i].t, H = params_.source_horizon * T_;
   double k = std::floor((t - a) / H);
   if (!(k >= 0.0)) k = 0.0;
@@ -725,6 +733,7 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
 
   const double zero[3] = {0.0, 0.0, 0.0};
   for (EventSource *s : sources_) s->begin_drift(epoch_, T, g ? g : zero);
+  gate_.assign(static_cast<size_t>(n) * ns_, 0);
   for (int i = 0; i < n; i++) predict_shell(i, tnow);
   for (int i = 0; i < n; i++) {
     for (int s = 0; s < ns_; s++) predict_source(i, s, tnow);
@@ -818,6 +827,7 @@ void EventEngine::remap(const std::vector<int> &old_of_new)
   pcount_.swap(pcount2);
   pj_.swap(pj2);
   swhich_.swap(sw2);
+  gate_.assign(static_cast<size_t>(nn) * ns_, 0);
   pimg_.swap(pimg2);
   nb_.swap(nb2);
   shift_.assign(3 * static_cast<size_t>(nn), 0);
@@ -973,6 +983,8 @@ StepStats EventEngine::step(double T, const double *g, double t0)
       // others hold with it) stays as it is
       rebuild(i, t, st);
       predict_shell(i, t);
+      for (int s = 0; s < ns_; s++)
+        if (swhich_[static_cast<size_t>(i) * ns_ + s] == GATED) predict_source(i, s, t);
       predict_pairs(i, t, -1, 0);
       update_key(i);
     } else if (kind == SCRIPT)

@@ -142,6 +142,13 @@ class EventSource {
   // Apply the contact of sphere i at time t; x, v, w are lab values and v, w are updated.
   virtual SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
                                double mass, double radius, const SourceContact &c) = 0;
+  // Whether a sphere of this radius whose centre stays within 'margin' of c (lab position) may
+  // touch the source at any time (true when unsure). The engine asks it about each sphere's
+  // neighbour shell and predicts no contact with a source that the shell cannot reach.
+  virtual bool may_reach(const double * /*c*/, double /*radius*/, double /*margin*/) const
+  {
+    return true;
+  }
   // Depth by which sphere i (lab position x, absolute time t) is behind or inside the source's
   // surfaces (0 when it is on the allowed side); for input checks.
   virtual double penetration(int /*i*/, const double * /*x*/, double /*radius*/, double /*t*/)
@@ -360,9 +367,12 @@ class EventEngine {
   std::vector<int64_t> pimg_;       //   the partner's image
   std::vector<uint32_t> pcount_;    //   the partner's count at the prediction
   std::vector<double> st_;          // per sphere and source: next contact
-  std::vector<int> swhich_;         //   its sub-surface or RECHECK
-  std::vector<double> key_;         // the next event's time
-  std::vector<int> kind_;           //   PAIR, SHELL, a source index or NONE
+  std::vector<int> swhich_;         //   its sub-surface, RECHECK, or GATED (out of the shell's
+                                    //   reach: predicted again when the shell is rebuilt)
+  std::vector<char> gate_;          //   may_reach of the shell: 0 not asked yet, 1 yes, 2 no
+  static constexpr int GATED = -2;
+  std::vector<double> key_;    // the next event's time
+  std::vector<int> kind_;      //   PAIR, SHELL, a source index or NONE
   struct Slot {
     double key;
     int i;

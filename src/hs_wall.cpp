@@ -150,6 +150,23 @@ bool Wall::reachable(const double *lo, const double *hi, double reach)
   return any;
 }
 
+// Planes at rest or oscillating (anywhere in their stroke) beyond the reach of a shell: such a
+// sphere cannot touch them. Every other surface or motion: maybe.
+bool Wall::may_reach(const double *c, double radius, double margin) const
+{
+  if (motion.kind == WallMotion::TRANSLATE) return true;
+  const bool osc = motion.kind == WallMotion::OSCILLATE;
+  const double reach = (radius + margin) * (1.0 + 1e-9);
+  for (size_t s = 0; s < surfaces.size(); s++) {
+    const WallSurface &w = surfaces[s];
+    if (w.kind != WallSurface::PLANE) return true;
+    if (!active_.empty() && !active_[s]) continue;
+    const double B = osc ? std::fabs(motion.amplitude * dot3(w.n, motion.axis)) : 0.0;
+    if (dot3(w.n, c) - dot3(w.n, w.p) - B - reach <= 0.0) return true;
+  }
+  return false;
+}
+
 bool Wall::polynomial(const WallSurface &s) const
 {
   if (!motion.smooth_polynomial()) return false;

@@ -88,6 +88,7 @@ class Wall : public EventSource {
   SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
                        double mass, double radius, const SourceContact &c) override;
   double penetration(int i, const double *x, double radius, double t) override;
+  bool may_reach(const double *c, double radius, double margin) const override;
 
  private:
   double t0_ = 0.0, T_ = 0.0, g_[3] = {0.0, 0.0, 0.0};

@@ -178,6 +178,38 @@ TEST(WallMotion, TranslationStopsAndOscillationIsExact)
 // A ball dropped on a static floor: impact times and rebound speeds follow the closed form to
 // round-off; the flight times sum to sqrt(2 h0 / g) (1 + e) / (1 - e); the ball then stays on
 // the floor, below the rest-guard height, for 1e6 steps.
+// The engine predicts no contact with a wall that a sphere's shell cannot reach (a plane at
+// rest, or oscillating anywhere in its stroke); the bounces below start beyond the shell, so
+// they also check that such contacts are predicted once the shell comes near.
+TEST(WallGate, ShellReachOfPlanes)
+{
+  Wall wall;
+  wall.surfaces = {plane(0.0, 1.0)};
+  wall.init_tallies();
+  const double R = 0.5, margin = 0.25;
+  const double far[3] = {0.0, 0.0, R + margin + 1e-6}, near[3] = {0.0, 0.0, R + margin - 1e-6};
+  EXPECT_FALSE(wall.may_reach(far, R, margin));
+  EXPECT_TRUE(wall.may_reach(near, R, margin));
+  const double behind[3] = {0.0, 0.0, -3.0};
+  EXPECT_TRUE(wall.may_reach(behind, R, margin));    // reported, never ignored
+  wall.motion.kind = WallMotion::OSCILLATE;
+  wall.motion.axis[2] = 1.0;
+  wall.motion.amplitude = 0.2;
+  wall.motion.omega = 3.0;
+  EXPECT_TRUE(wall.may_reach(far, R, margin));    // the plate rises up to 0.2
+  const double above[3] = {0.0, 0.0, R + margin + 0.2 + 1e-6};
+  EXPECT_FALSE(wall.may_reach(above, R, margin));
+  wall.motion.kind = WallMotion::TRANSLATE;
+  EXPECT_TRUE(wall.may_reach(above, R, margin));    // (not bounded: always predicted)
+  WallSurface cyl;
+  cyl.kind = WallSurface::CYLINDER;
+  cyl.radius = 100.0;
+  wall.surfaces = {cyl};
+  wall.init_tallies();
+  wall.motion.kind = WallMotion::STATIC;
+  EXPECT_TRUE(wall.may_reach(above, R, margin));
+}
+
 TEST(WallBounce, StaticFloorClosedForm)
 {
   const double g = 1.0, e = 0.8, R = 0.5, h0 = 1.0;
