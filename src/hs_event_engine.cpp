@@ -283,26 +283,26 @@ void EventEngine::predict_shell(int i, double t)
 double EventEngine::pair_time(int a, int b, const double *off, double sigma) const
 {
   const Sphere &pa = sp_[a], &pb = sp_[b];
-  const double t = std::max(pa.t, pb.t);
-  // the states at t as state_at gives them (the later anchor needs no arithmetic)
-  double xa[3], va[3], xb[3], vb[3];
-  for (const auto &[p, xo, vo] : {std::tie(pa, xa, va), std::tie(pb, xb, vb)}) {
-    const double h = t - p.t;
-    if (h == 0.0)
-      for (int d = 0; d < 3; d++) {
-        xo[d] = p.x[d];
-        vo[d] = p.v[d];
-      }
-    else {
-      const double hh = 0.5 * h * h;
-      for (int d = 0; d < 3; d++) {
-        xo[d] = p.x[d] + p.v[d] * h + g_[d] * hh;
-        vo[d] = p.v[d] + g_[d] * h;
-      }
+  // the states at the later anchor t as state_at gives them (the later sphere needs no
+  // arithmetic), straight into the relative position and velocity
+  const bool alater = pa.t >= pb.t;
+  const Sphere &late = alater ? pa : pb, &early = alater ? pb : pa;
+  const double t = late.t, h = t - early.t, hh = 0.5 * h * h;
+  double dx[3], dv[3];
+  for (int d = 0; d < 3; d++) {
+    double xe = early.x[d], ve = early.v[d];
+    if (h != 0.0) {
+      xe = early.x[d] + early.v[d] * h + g_[d] * hh;
+      ve = early.v[d] + g_[d] * h;
+    }
+    if (alater) {
+      dx[d] = xe + off[d] - late.x[d];
+      dv[d] = ve - late.v[d];
+    } else {
+      dx[d] = late.x[d] + off[d] - xe;
+      dv[d] = late.v[d] - ve;
     }
   }
-  const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
-  const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
   // receding pairs (the common case) need no root
   if (dot3(dx, dv) >= 0.0 && dot3(dx, dx) >= sigma * sigma) return -1.0;
   const double dt = pair_contact_time(dx, dv, sigma);
