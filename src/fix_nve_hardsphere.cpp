@@ -303,6 +303,12 @@ void FixNVEHardsphere::setup(int /*vflag*/)
     check_reach(true);
   }
   check_overlaps();
+  // nothing but this pair style (which adds no force between events) and no fix that adds
+  // forces: every force and torque is zero, and the kicks are skipped (they would change
+  // nothing)
+  forces_zero = force->pair && utils::strmatch(force->pair_style, "^hardsphere$") && !force->bond &&
+      !force->angle && !force->dihedral && !force->improper && !force->kspace &&
+      modify->n_pre_force == 0 && modify->n_pre_reverse == 0 && modify->n_post_force_any == 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -983,6 +989,7 @@ void FixNVEHardsphere::kick()
   int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const bool kick_g = (drift_mode == LINEAR);
+  if (forces_zero && !kick_g) return;
   const bool rot = spin && atom->torque_flag;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
