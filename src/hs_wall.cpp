@@ -274,11 +274,6 @@ bool Wall::valid(const WallSurface &s, int b, const double *y, double radius, bo
 double Wall::search(const WallSurface &s, int b, double a, double end, double t, const double *x,
                     const double *v, double radius, bool &recheck) const
 {
-  if (s.kind == WallSurface::PLANE && motion.kind == WallMotion::OSCILLATE) {
-    double sn, cs;
-    plane_phase(t0_ + t - origin, sn, cs);
-    return oscillating_plane(s, a, end, t, x, v, radius, sn, cs, recheck);
-  }
   const bool poly = polynomial(s);
   double y[3], u[3], f0, f1;
   relative(s, a, t, x, v, y, u);
@@ -399,8 +394,8 @@ double Wall::search(const WallSurface &s, int b, double a, double end, double t,
 }
 
 // First contact in [a, end) with a plane that oscillates (the shaken plates of a vibrated bed:
-// searched after nearly every event of the spheres on them). Only the component along the
-// normal matters: f = z + v_n h + g_n h^2 / 2 - B sin(omega t + phase) - R with B the amplitude
+// searched after nearly every event of the spheres on them; predict() calls it in place of
+// contact() for such planes). Only the component along the normal matters: f = z + v_n h + g_n h^2 / 2 - B sin(omega t + phase) - R with B the amplitude
 // along the normal, searched as in search() (a plane has one branch and every zero is on it).
 double Wall::oscillating_plane(const WallSurface &s, double a, double end, double t,
                                const double *x, const double *v, double radius, double sn0,
