@@ -11,6 +11,10 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__) && !defined(HS_NO_LANES)
+#include <emmintrin.h>
+#define HS_LANES 1
+#endif
 #include <functional>
 #include <tuple>
 
@@ -305,6 +309,12 @@ HS_ALWAYS_INLINE double EventEngine::pair_time(int a, int b, const double *off, 
 
 void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
 {
+#ifdef HS_LANES
+  if (params_.lanes && !scripted(i)) {
+    predict_pairs_lanes(i, t, skip, skip_img);
+    return;
+  }
+#endif
   double best = 1e300;
   int bj = -1;
   int64_t bimg = 0;
@@ -340,6 +350,126 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
   pimg_[i] = bimg;
   pcount_[i] = bj >= 0 ? count_[bj] : 0;
 }
+
+#ifdef HS_LANES
+// predict_pairs for a sphere that follows no script, two neighbours at a time in the two
+// lanes of SSE2 registers, without a branch until the earliest is chosen: whether the pair
+// approaches and which of its anchors is later are data, not jumps (the scalar loop
+// mispredicted them about every other neighbour). Both spheres are taken to the later anchor
+// (the later one by a step of zero, which changes no bit) and every operation is the scalar
+// loop's in its order, so the contact times are the same to the last bit (tested).
+void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_img)
+{
+  double best = 1e300;
+  int bj = -1;
+  int64_t bimg = 0;
+  const std::vector<Neighbour> &nbi = nb_[i];
+  const size_t nn = nbi.size();
+  if (!voided(i) && nn > 0) {
+    const Sphere &si = sp_[i];
+    const int64_t tagi = tag[i];
+    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), big = _mm_set1_pd(1e300);
+    const __m128d sign = _mm_set1_pd(-0.0), tnow = _mm_set1_pd(t);
+    const __m128d gx = _mm_set1_pd(g_[0]), gy = _mm_set1_pd(g_[1]), gz = _mm_set1_pd(g_[2]);
+    const __m128d xi0 = _mm_set1_pd(si.x[0]), xi1 = _mm_set1_pd(si.x[1]),
+                  xi2 = _mm_set1_pd(si.x[2]);
+    const __m128d vi0 = _mm_set1_pd(si.v[0]), vi1 = _mm_set1_pd(si.v[1]),
+                  vi2 = _mm_set1_pd(si.v[2]);
+    const __m128d ti = _mm_set1_pd(si.t), texi = _mm_set1_pd(si.texit);
+    const __m128d ri = _mm_set1_pd(radius[i]);
+    auto blend = [](__m128d m, __m128d a, __m128d b) {    // m ? a : b, per lane
+      return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
+    };
+    for (size_t k = 0; k < nn; k += 2) {
+      const Neighbour &e0 = nbi[k], &e1 = nbi[k + 1 < nn ? k + 1 : k];
+      const int j0 = e0.j, j1 = e1.j;
+      const Sphere &s0 = sp_[j0], &s1 = sp_[j1];
+      // j's image offsets, and which sphere of each pair comes first (the order the scalar
+      // arithmetic follows)
+      double o0[3] = {0.0, 0.0, 0.0}, o1[3] = {0.0, 0.0, 0.0};
+      if (e0.img != ZERO_IMAGE) offset(e0.img, o0);
+      if (e1.img != ZERO_IMAGE) offset(e1.img, o1);
+      const int64_t f0 = -static_cast<int64_t>(tagi < tag[j0] || (tagi == tag[j0] && i < j0));
+      const int64_t f1 = -static_cast<int64_t>(tagi < tag[j1] || (tagi == tag[j1] && i < j1));
+      const __m128d fi = _mm_castsi128_pd(_mm_set_epi64x(f1, f0));    // i first
+      // the neighbours' states, one per lane
+      const __m128d a01 = _mm_loadu_pd(s0.x), b01 = _mm_loadu_pd(s1.x);
+      const __m128d a2v0 = _mm_loadu_pd(s0.x + 2), b2v0 = _mm_loadu_pd(s1.x + 2);
+      const __m128d av12 = _mm_loadu_pd(s0.v + 1), bv12 = _mm_loadu_pd(s1.v + 1);
+      const __m128d att = _mm_loadu_pd(&s0.t), btt = _mm_loadu_pd(&s1.t);
+      __m128d xj0 = _mm_unpacklo_pd(a01, b01), xj1 = _mm_unpackhi_pd(a01, b01);
+      __m128d xj2 = _mm_unpacklo_pd(a2v0, b2v0), vj0 = _mm_unpackhi_pd(a2v0, b2v0);
+      __m128d vj1 = _mm_unpacklo_pd(av12, bv12), vj2 = _mm_unpackhi_pd(av12, bv12);
+      const __m128d tj = _mm_unpacklo_pd(att, btt), texj = _mm_unpackhi_pd(att, btt);
+      const __m128d sig = _mm_add_pd(ri, _mm_set_pd(radius[j1], radius[j0]));
+      // both at the later anchor T: x + v h + g h^2 / 2 (h = 0 for the later one)
+      const __m128d T = _mm_max_pd(tj, ti);
+      const __m128d hi = _mm_sub_pd(T, ti), hj = _mm_sub_pd(T, tj);
+      const __m128d hhi = _mm_mul_pd(_mm_mul_pd(half, hi), hi);
+      const __m128d hhj = _mm_mul_pd(_mm_mul_pd(half, hj), hj);
+      const __m128d pi0 = _mm_add_pd(_mm_add_pd(xi0, _mm_mul_pd(vi0, hi)), _mm_mul_pd(gx, hhi));
+      const __m128d pi1 = _mm_add_pd(_mm_add_pd(xi1, _mm_mul_pd(vi1, hi)), _mm_mul_pd(gy, hhi));
+      const __m128d pi2 = _mm_add_pd(_mm_add_pd(xi2, _mm_mul_pd(vi2, hi)), _mm_mul_pd(gz, hhi));
+      const __m128d ui0 = _mm_add_pd(vi0, _mm_mul_pd(gx, hi));
+      const __m128d ui1 = _mm_add_pd(vi1, _mm_mul_pd(gy, hi));
+      const __m128d ui2 = _mm_add_pd(vi2, _mm_mul_pd(gz, hi));
+      xj0 = _mm_add_pd(_mm_add_pd(xj0, _mm_mul_pd(vj0, hj)), _mm_mul_pd(gx, hhj));
+      xj1 = _mm_add_pd(_mm_add_pd(xj1, _mm_mul_pd(vj1, hj)), _mm_mul_pd(gy, hhj));
+      xj2 = _mm_add_pd(_mm_add_pd(xj2, _mm_mul_pd(vj2, hj)), _mm_mul_pd(gz, hhj));
+      vj0 = _mm_add_pd(vj0, _mm_mul_pd(gx, hj));
+      vj1 = _mm_add_pd(vj1, _mm_mul_pd(gy, hj));
+      vj2 = _mm_add_pd(vj2, _mm_mul_pd(gz, hj));
+      // dx = (x_b + off_ab) - x_a and dv = v_b - v_a with a the first of the pair; off is j's
+      // offset from i, negated when j comes first
+      const __m128d osg = _mm_andnot_pd(fi, sign);
+      const __m128d off0 = _mm_xor_pd(_mm_set_pd(o1[0], o0[0]), osg);
+      const __m128d off1 = _mm_xor_pd(_mm_set_pd(o1[1], o0[1]), osg);
+      const __m128d off2 = _mm_xor_pd(_mm_set_pd(o1[2], o0[2]), osg);
+      const __m128d dx0 = _mm_sub_pd(_mm_add_pd(blend(fi, xj0, pi0), off0), blend(fi, pi0, xj0));
+      const __m128d dx1 = _mm_sub_pd(_mm_add_pd(blend(fi, xj1, pi1), off1), blend(fi, pi1, xj1));
+      const __m128d dx2 = _mm_sub_pd(_mm_add_pd(blend(fi, xj2, pi2), off2), blend(fi, pi2, xj2));
+      const __m128d dv0 = _mm_sub_pd(blend(fi, vj0, ui0), blend(fi, ui0, vj0));
+      const __m128d dv1 = _mm_sub_pd(blend(fi, vj1, ui1), blend(fi, ui1, vj1));
+      const __m128d dv2 = _mm_sub_pd(blend(fi, vj2, ui2), blend(fi, ui2, vj2));
+      // pair_contact_time, operation for operation
+      const __m128d b =
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx0, dv0), _mm_mul_pd(dx1, dv1)), _mm_mul_pd(dx2, dv2));
+      const __m128d c = _mm_sub_pd(
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx0, dx0), _mm_mul_pd(dx1, dx1)), _mm_mul_pd(dx2, dx2)),
+          _mm_mul_pd(sig, sig));
+      const __m128d a =
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(dv0, dv0), _mm_mul_pd(dv1, dv1)), _mm_mul_pd(dv2, dv2));
+      const __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
+      const __m128d root = _mm_div_pd(c, _mm_add_pd(_mm_xor_pd(b, sign), _mm_sqrt_pd(disc)));
+      const __m128d touching = _mm_cmple_pd(c, zero);
+      const __m128d meets =
+          _mm_and_pd(_mm_cmplt_pd(b, zero), _mm_or_pd(touching, _mm_cmpge_pd(disc, zero)));
+      // the contact time, no earlier than now, none beyond either shell's exit
+      __m128d tc = _mm_max_pd(tnow, _mm_add_pd(T, _mm_andnot_pd(touching, root)));
+      const __m128d late = _mm_or_pd(_mm_cmpge_pd(tc, texi), _mm_cmpge_pd(tc, texj));
+      tc = blend(_mm_andnot_pd(late, meets), tc, big);
+      // the earliest (rarely a new one: a branch is cheaper here than a blend), among equal
+      // times the lowest index; the partner just collided with and voided spheres excluded
+      double tcs[2];
+      _mm_storeu_pd(tcs, tc);
+      for (int l = 0; l < 2; l++) {
+        const double key = tcs[l];
+        const Neighbour &e = l ? e1 : e0;
+        if (key < best || (key == best && key < 1e300 && e.j < bj)) {
+          if ((e.j == skip && e.img == skip_img) || voided(e.j)) continue;
+          best = key;
+          bj = e.j;
+          bimg = e.img;
+        }
+      }
+    }
+  }
+  pt_[i] = best;
+  pj_[i] = best < 1e300 ? bj : -1;
+  pimg_[i] = bimg;
+  pcount_[i] = bj >= 0 ? count_[bj] : 0;
+}
+#endif
 
 // Sphere i's next contact with source s from time t on. Sources are searched in windows of
 // source_horizon steps counted from the sphere's anchor (its last change of trajectory), so

@@ -78,6 +78,8 @@ struct EngineParams {
   bool spin = true;                  // apply tangential impulses and update spins
   double shell = 0.5;                // neighbour-shell margin delta, in mean radii
   double source_horizon = 2.0;       // sources predict this many steps ahead at most
+  bool lanes = true;                 // pair predictions two neighbours at a time (SSE2), the
+                                     // same bits as one at a time (false: for tests)
 };
 
 struct StepStats {
@@ -412,6 +414,7 @@ class EventEngine {
   void build_grid();
   void offset(int64_t img, double *off) const;
   void predict_pairs(int i, double t, int skip, int64_t skip_img);
+  void predict_pairs_lanes(int i, double t, int skip, int64_t skip_img);
   void predict_source(int i, int s, double t);
   void predict_shell(int i, double t);
   void predict(int i, double t, int skip = -1, int64_t skip_img = 0);

@@ -520,6 +520,39 @@ TEST(Engine, ShellMarginDoesNotChangeTheDynamics)
   }
 }
 
+// The pair predictions taken two neighbours at a time in SIMD lanes (EngineParams::lanes, the
+// default) must give exactly the scalar loop's contact times: a dense bidisperse rough gas in a
+// periodic box (neighbours across the boundaries, odd and even neighbour counts, touching
+// pairs), with and without gravity, atom IDs in reverse order (both canonical orders of a
+// pair), the same collisions and states to the last bit.
+TEST(Engine, PairsInLanesMatchTheScalarLoopToTheLastBit)
+{
+  for (int grav = 0; grav < 2; grav++) {
+    const double gv[3] = {0.0, 0.1, -0.5};
+    EventEngine e[2];
+    CoeffTable c = table(0.7, 0.4);
+    int64_t coll[2] = {0, 0};
+    for (int k = 0; k < 2; k++) {
+      make_gas(e[k], 6, 0.35, 9, true);
+      for (int i = 0; i < e[k].n; i++) {
+        if (i % 3 == 0) e[k].radius[i] = 0.35;
+        e[k].tag[i] = 1000 - i;
+      }
+      e[k].set_coeffs(&c);
+      EngineParams p;
+      p.lanes = k == 0;
+      e[k].set_params(p);
+      for (int s = 0; s < 80; s++)
+        coll[k] += e[k].step(0.05, grav ? gv : nullptr, 0.05 * s).collisions;
+    }
+    EXPECT_GT(coll[0], 1000);
+    EXPECT_EQ(coll[1], coll[0]) << "grav " << grav;
+    EXPECT_EQ(e[1].x, e[0].x) << "grav " << grav;
+    EXPECT_EQ(e[1].v, e[0].v) << "grav " << grav;
+    EXPECT_EQ(e[1].w, e[0].w) << "grav " << grav;
+  }
+}
+
 // The domain-decomposition protocol of fix nve/hardsphere parallel domain without LAMMPS: two
 // engines in local mode own the two halves of an open rough gas and each holds the other's
 // spheres within 2 diameters as ghosts. After each step every ghost that could have touched an
