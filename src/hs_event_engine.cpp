@@ -155,12 +155,7 @@ void EventEngine::offset(int64_t img, double *off) const
     off[0] = off[1] = off[2] = 0.0;
     return;
   }
-  int k[3];
-  unpack_image(img, k);
-  const double *len = local_ ? plen_ : len_;
-  off[0] = k[0] ? k[0] * len[0] : 0.0;
-  off[1] = k[1] ? k[1] * len[1] : 0.0;
-  off[2] = k[2] ? k[2] * len[2] : 0.0;
+  image_offset(img, local_ ? plen_ : len_, off);
 }
 
 void EventEngine::advance(int i, double t)
@@ -368,6 +363,7 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
   if (!voided(i) && nn > 0) {
     const Sphere &si = sp_[i];
     const int64_t tagi = tag[i];
+    const double *len = local_ ? plen_ : len_;
     const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), big = _mm_set1_pd(1e300);
     const __m128d sign = _mm_set1_pd(-0.0), tnow = _mm_set1_pd(t);
     const __m128d gx = _mm_set1_pd(g_[0]), gy = _mm_set1_pd(g_[1]), gz = _mm_set1_pd(g_[2]);
@@ -387,8 +383,8 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       // j's image offsets, and which sphere of each pair comes first (the order the scalar
       // arithmetic follows)
       double o0[3] = {0.0, 0.0, 0.0}, o1[3] = {0.0, 0.0, 0.0};
-      if (e0.img != ZERO_IMAGE) offset(e0.img, o0);
-      if (e1.img != ZERO_IMAGE) offset(e1.img, o1);
+      if (e0.img != ZERO_IMAGE) image_offset(e0.img, len, o0);
+      if (e1.img != ZERO_IMAGE) image_offset(e1.img, len, o1);
       const int64_t f0 = -static_cast<int64_t>(tagi < tag[j0] || (tagi == tag[j0] && i < j0));
       const int64_t f1 = -static_cast<int64_t>(tagi < tag[j1] || (tagi == tag[j1] && i < j1));
       const __m128d fi = _mm_castsi128_pd(_mm_set_epi64x(f1, f0));    // i first

@@ -311,6 +311,13 @@ class EventEngine {
     k[2] = static_cast<int>(((p >> 42) & PIMG_MASK) - PIMG_BIAS);
   }
   static constexpr int64_t ZERO_IMAGE = PIMG_BIAS | PIMG_BIAS << 21 | PIMG_BIAS << 42;
+  // the offset of periodic image p for box lengths len (offset() with the engine's lengths)
+  static void image_offset(int64_t p, const double *len, double *off)
+  {
+    int k[3];
+    unpack_image(p, k);
+    for (int d = 0; d < 3; d++) off[d] = k[d] ? k[d] * len[d] : 0.0;
+  }
   static int64_t negate_image(int64_t p)
   {
     int k[3];

@@ -87,6 +87,18 @@ void Wall::begin_drift(double t0, double T, const double *g)
   for (int k = 0; k < 3; k++) g_[k] = g[k];
   if (active_.size() != surfaces.size()) init_tallies();
   plane_constants();
+  ref_t_ = -1e300;
+}
+
+void Wall::phase_reference(double t)
+{
+  ref_t_ = t;
+  const double tm = t0_ + t - origin;
+  ref_ok_ = motion.kind == WallMotion::OSCILLATE && tm >= 0.0 && motion.omega > 0.0;
+  if (!ref_ok_) return;
+  const double arg = motion.omega * tm + motion.phase;
+  ref_s_ = std::sin(arg);
+  ref_c_ = std::cos(arg);
 }
 
 void Wall::plane_constants()
@@ -531,6 +543,18 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   double sn0 = 0.0, cs0 = 0.0;
   bool phase0 = false;
   if (pc_.size() != surfaces.size()) plane_constants();
+  // an oscillating plane's phase at t from the reference, within slack (Taylor remainders of
+  // sine and cosine over d radians, plus the round-off of the phases' large arguments)
+  double ps = 0.0, pcs = 0.0, slack = -1.0;
+  if (osc) {
+    if (!(t >= ref_t_ && motion.omega * (t - ref_t_) <= REF_SPAN)) phase_reference(t);
+    if (ref_ok_) {
+      const double d = motion.omega * (t - ref_t_);
+      ps = ref_s_ + d * ref_c_;
+      pcs = ref_c_ - d * ref_s_;
+      slack = 0.5 * d * d + 1e-9;
+    }
+  }
   for (size_t s = 0; s < surfaces.size(); s++) {
     if (!active_[s]) continue;
     const WallSurface &w = surfaces[s];
@@ -542,6 +566,14 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       const double z = dot3(w.n, x) - pc_[s].np - radius, vz = dot3(w.n, v);
       const double glo = z - std::fabs(B), flo = vz - std::fabs(B) * motion.omega;
       if (osc && glo > 0.0 && glo + std::min(flo, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+      // then with the plane where the reference puts it: lower bounds of the gap and of its
+      // rate, so that passing this test implies passing the exact one below (same decisions,
+      // same bits), without its sine
+      if (slack >= 0.0) {
+        const double ab = std::fabs(B), om = motion.omega;
+        const double gl = z - B * ps - ab * slack, fl = vz - B * om * pcs - ab * om * slack;
+        if (gl > 0.0 && gl + std::min(fl, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+      }
       if (osc && !phase0) {
         plane_phase(t0_ + t - origin, sn0, cs0);
         phase0 = true;

@@ -100,6 +100,12 @@ class Wall : public EventSource {
   };
   std::vector<PlaneConst> pc_;
   void plane_constants();
+  // an oscillating wall's phase at a recent drift time ref_t_ (sine and cosine): predictions
+  // soon after it bound the plane's position and speed without a sine of their own
+  static constexpr double REF_SPAN = 0.05;    // radians of phase a reference serves
+  double ref_t_ = -1e300, ref_s_ = 0.0, ref_c_ = 0.0;
+  bool ref_ok_ = false;
+  void phase_reference(double t);
   // the wall state at the last motion time asked for (predictions of one sphere share it)
   mutable double cache_t_ = -1e300, cache_d_[3] = {0, 0, 0}, cache_u_[3] = {0, 0, 0};
 

@@ -411,6 +411,64 @@ TEST(WallVibrated, BouncingBallMap)
   }
 }
 
+// Wall::predict bounds an oscillating plane's phase from a recent reference to rule planes out
+// without a sine of its own. It must never rule out a contact: many successive predictions at
+// times that reuse the reference (up to its span) for spheres just above a vibrated plate and
+// just below a vibrated lid, against a fine scan of the exact gap over each window.
+TEST(WallVibrated, PredictionsNeverMissAContactOfAnOscillatingPlane)
+{
+  const double R = 0.5, w = 2.0 * M_PI * 3.0, A = 0.05, g = 1.0;
+  Wall wall;
+  wall.surfaces = {plane(0.0, 1.0), plane(2.0 * R + 0.1, -1.0)};
+  wall.motion.kind = WallMotion::OSCILLATE;
+  wall.motion.axis[2] = 1.0;
+  wall.motion.amplitude = A;
+  wall.motion.omega = w;
+  wall.motion.phase = 0.7;
+  const double gv[3] = {0.0, 0.0, -g}, t0 = 0.37;
+  wall.begin_drift(t0, 0.01, gv);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto plate = [&](double tau) {    // base plate height at drift time tau
+    return A * std::sin(w * (t0 + tau) + 0.7);
+  };
+  int contacts = 0, none = 0;
+  double t = 0.0;
+  for (int k = 0; k < 4000; k++) {
+    t += u(rng) * 0.02 / w;    // a few per reference span
+    const double L = (0.01 + 0.2 * u(rng)) / w;
+    double x[3] = {0.0, 0.0, 0.0}, v[3] = {0.0, 0.0, 0.0};
+    // just above the base or just below the lid, gaps up to 2 A, speeds up to 2 A w
+    const bool base = u(rng) < 0.5;
+    const double gap = 2.0 * A * u(rng) * u(rng);
+    x[2] = base ? plate(t) + R + gap : plate(t) + 2.0 * R + 0.1 - R - gap;
+    v[2] = (2.0 * u(rng) - 1.0) * 2.0 * A * w;
+    int which = -99;
+    const double tc = wall.predict(0, t, t + L, x, v, R, which);
+    // the exact gaps over the window, scanned finely: the first closing crossing
+    double first = -1.0, deepest = 1e300;
+    const int nscan = 4000;
+    for (int m = 0; m <= nscan; m++) {
+      const double tau = t + L * m / nscan, h = tau - t;
+      const double z = x[2] + v[2] * h - 0.5 * g * h * h;
+      const double gb = z - R - plate(tau), gl = plate(tau) + 2.0 * R + 0.1 - z - R;
+      const double gmin = std::min(gb, gl);
+      deepest = std::min(deepest, gmin);
+      if (first < 0.0 && gmin < -1e-9) first = tau;
+    }
+    if (first >= 0.0) {
+      contacts++;
+      ASSERT_GE(tc, 0.0) << "missed contact, prediction " << k << " t " << t;
+      if (which != EventSource::RECHECK) EXPECT_LE(tc, first + 1e-12);
+    } else if (deepest > 1e-9) {
+      none++;
+      EXPECT_TRUE(tc < 0.0 || which == EventSource::RECHECK) << "prediction " << k;
+    }
+  }
+  EXPECT_GT(contacts, 300);
+  EXPECT_GT(none, 500);
+}
+
 // A completely inelastic ball on a vibrated plate lifts off only when A w^2 / g > 1.
 TEST(WallVibrated, InelasticBallLiftsOffAboveGammaOne)
 {
