@@ -364,8 +364,8 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
     const Sphere &si = sp_[i];
     const int64_t tagi = tag[i];
     const double *len = local_ ? plen_ : len_;
-    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), big = _mm_set1_pd(1e300);
-    const __m128d sign = _mm_set1_pd(-0.0), tnow = _mm_set1_pd(t);
+    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
+    const __m128d sign = _mm_set1_pd(-0.0);
     const __m128d gx = _mm_set1_pd(g_[0]), gy = _mm_set1_pd(g_[1]), gz = _mm_set1_pd(g_[2]);
     const __m128d xi0 = _mm_set1_pd(si.x[0]), xi1 = _mm_set1_pd(si.x[1]),
                   xi2 = _mm_set1_pd(si.x[2]);
@@ -373,9 +373,14 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
                   vi2 = _mm_set1_pd(si.v[2]);
     const __m128d ti = _mm_set1_pd(si.t), texi = _mm_set1_pd(si.texit);
     const __m128d ri = _mm_set1_pd(radius[i]);
+    const __m128d two = _mm_set1_pd(2.0), margin = _mm_set1_pd(1.0 + 1e-9),
+                  tiny = _mm_set1_pd(1e-12);
     auto blend = [](__m128d m, __m128d a, __m128d b) {    // m ? a : b, per lane
       return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
     };
+    if (cand_.size() < nn + 2) cand_.resize(nn + 2);
+    Candidate *cand = cand_.data();
+    int nc = 0;
     for (size_t k = 0; k < nn; k += 2) {
       const Neighbour &e0 = nbi[k], &e1 = nbi[k + 1 < nn ? k + 1 : k];
       const int j0 = e0.j, j1 = e1.j;
@@ -436,27 +441,51 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       const __m128d a =
           _mm_add_pd(_mm_add_pd(_mm_mul_pd(dv0, dv0), _mm_mul_pd(dv1, dv1)), _mm_mul_pd(dv2, dv2));
       const __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
-      const __m128d root = _mm_div_pd(c, _mm_add_pd(_mm_xor_pd(b, sign), _mm_sqrt_pd(disc)));
       const __m128d touching = _mm_cmple_pd(c, zero);
       const __m128d meets =
           _mm_and_pd(_mm_cmplt_pd(b, zero), _mm_or_pd(touching, _mm_cmpge_pd(disc, zero)));
-      // the contact time, no earlier than now, none beyond either shell's exit
-      __m128d tc = _mm_max_pd(tnow, _mm_add_pd(T, _mm_andnot_pd(touching, root)));
-      const __m128d late = _mm_or_pd(_mm_cmpge_pd(tc, texi), _mm_cmpge_pd(tc, texj));
-      tc = blend(_mm_andnot_pd(late, meets), tc, big);
-      // the earliest (rarely a new one: a branch is cheaper here than a blend), among equal
-      // times the lowest index; the partner just collided with and voided spheres excluded
-      double tcs[2];
-      _mm_storeu_pd(tcs, tc);
-      for (int l = 0; l < 2; l++) {
-        const double key = tcs[l];
-        const Neighbour &e = l ? e1 : e0;
-        if (key < best || (key == best && key < 1e300 && e.j < bj)) {
-          if ((e.j == skip && e.img == skip_img) || voided(e.j)) continue;
-          best = key;
-          bj = e.j;
-          bimg = e.img;
-        }
+      // a contact at or after either shell's exit does not count, and the root is at least
+      // c / (-2 b): pairs that cannot meet before lim = min(exits) are dropped here, without
+      // the square root and division (with a margin far above their round-off)
+      const __m128d lim = _mm_min_pd(texi, texj);
+      const __m128d reach = _mm_add_pd(_mm_mul_pd(_mm_sub_pd(lim, T), margin),
+                                       _mm_mul_pd(tiny, _mm_andnot_pd(sign, lim)));
+      const __m128d soon = _mm_or_pd(
+          touching, _mm_cmplt_pd(c, _mm_mul_pd(_mm_mul_pd(two, _mm_xor_pd(b, sign)), reach)));
+      const int keep = _mm_movemask_pd(_mm_and_pd(meets, soon));
+      // the candidates, appended without a branch
+      Candidate *q = cand + nc;
+      _mm_storel_pd(&q->T, T);
+      _mm_storel_pd(&q->b, b);
+      _mm_storel_pd(&q->c, c);
+      _mm_storel_pd(&q->a, a);
+      _mm_storel_pd(&q->lim, lim);
+      q->k = static_cast<int>(k);
+      nc += keep & 1;
+      q = cand + nc;
+      _mm_storeh_pd(&q->T, T);
+      _mm_storeh_pd(&q->b, b);
+      _mm_storeh_pd(&q->c, c);
+      _mm_storeh_pd(&q->a, a);
+      _mm_storeh_pd(&q->lim, lim);
+      q->k = static_cast<int>(k + 1 < nn ? k + 1 : k);
+      nc += (keep >> 1) & 1;
+    }
+    // the roots of the few that may meet, as pair_contact_time computes them; the earliest,
+    // among equal times the lowest index; the partner just collided with and voided spheres
+    // excluded
+    for (int m = 0; m < nc; m++) {
+      const Candidate &q = cand[m];
+      double tc = q.T;
+      if (q.c > 0.0) tc = q.T + q.c / (-q.b + std::sqrt(q.b * q.b - q.a * q.c));
+      tc = std::max(tc, t);
+      if (tc >= q.lim) continue;
+      const Neighbour &e = nbi[q.k];
+      if (tc < best || (tc == best && e.j < bj)) {
+        if ((e.j == skip && e.img == skip_img) || voided(e.j)) continue;
+        best = tc;
+        bj = e.j;
+        bimg = e.img;
       }
     }
   }

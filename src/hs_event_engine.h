@@ -422,6 +422,11 @@ class EventEngine {
   void offset(int64_t img, double *off) const;
   void predict_pairs(int i, double t, int skip, int64_t skip_img);
   void predict_pairs_lanes(int i, double t, int skip, int64_t skip_img);
+  struct Candidate {    // predict_pairs_lanes: a neighbour that may meet before the shells' exits
+    double T, b, c, a, lim;
+    int k;
+  };
+  std::vector<Candidate> cand_;
   void predict_source(int i, int s, double t);
   void predict_shell(int i, double t);
   void predict(int i, double t, int skip = -1, int64_t skip_img = 0);
