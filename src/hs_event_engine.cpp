@@ -528,9 +528,23 @@ void EventEngine::predict_source(int i, int s, double t)
   if (tc >= w0 && tc < w1) {
     ts = std::max(tc, t);
     which = w;
-  } else {
-    ts = w1;
-    which = EventSource::RECHECK;
+    return;
+  }
+  which = EventSource::RECHECK;
+  ts = w1;
+  // the source may know the sphere clear of it for longer: the re-check comes at the start of
+  // the window that holds that time (each window skipped would have found nothing, so the
+  // contacts found, and every bit, stay the same)
+  const double clear = tc < 0.0 ? sources_[s]->clear_until() : -1.0;
+  if (clear > w1) {
+    if (!(clear < 1e300)) {
+      ts = 1e300;    // never, on this trajectory
+      return;
+    }
+    double kc = std::floor((clear - a) / H);
+    if (a + kc * H > clear) kc -= 1.0;
+    const double wc = a + kc * H;
+    if (wc > w1) ts = wc;
   }
 }
 

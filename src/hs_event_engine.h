@@ -143,6 +143,10 @@ class EventSource {
   // by bounded searches that have not finished within their budget of iterations).
   virtual double predict(int i, double t, double tend, const double *x, const double *v,
                          double radius, int &which) = 0;
+  // After a predict() without contact: a time up to which the sphere, on the trajectory it was
+  // asked about, certainly has none (at least tend; the engine then skips the windows before
+  // it), or a negative value when the source cannot tell.
+  virtual double clear_until() const { return -1.0; }
   // Apply the contact of sphere i at time t; x, v, w are lab values and v, w are updated.
   virtual SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
                                double mass, double radius, const SourceContact &c) = 0;

@@ -535,9 +535,20 @@ void Wall::note_violation(int i, int s, double depth, const double *x)
 double Wall::predict(int i, double t, double tend, const double *x, const double *v, double radius,
                      int &which)
 {
+  clear_ = -1.0;
   if (mask && !((*mask)[i] & groupbit)) return -1.0;
   double best = -1.0;
   const double L = tend - t;
+  // how long the planes ruled out stay out of reach: the lower bound g + min(f', 0) h - M h^2 / 2
+  // of the gap stays above twice the contact tolerance until h (each searched surface: tend)
+  const double ctol = 2.0 * this->tol * radius;
+  double clear = 1e300;
+  auto out_until = [&](double g, double fp, double M) {
+    const double m = std::min(fp, 0.0), e = g - ctol;
+    if (!(e > 0.0)) return tend;
+    if (M > 0.0) return t + 2.0 * e / (-m + std::sqrt(m * m + 2.0 * M * e));
+    return m < 0.0 ? t + e / (-m) : 1e300;
+  };
   // planes at rest or oscillating: only the normal component, the plane's phase once
   const bool still = motion.kind == WallMotion::STATIC, osc = motion.kind == WallMotion::OSCILLATE;
   double sn0 = 0.0, cs0 = 0.0;
@@ -565,14 +576,20 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       const double B = pc_[s].B, M = pc_[s].M;
       const double z = dot3(w.n, x) - pc_[s].np - radius, vz = dot3(w.n, v);
       const double glo = z - std::fabs(B), flo = vz - std::fabs(B) * motion.omega;
-      if (osc && glo > 0.0 && glo + std::min(flo, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+      if (osc && glo > 0.0 && glo + std::min(flo, 0.0) * L - 0.5 * M * L * L > 0.0) {
+        clear = std::min(clear, out_until(glo, flo, M));
+        continue;
+      }
       // then with the plane where the reference puts it: lower bounds of the gap and of its
       // rate, so that passing this test implies passing the exact one below (same decisions,
       // same bits), without its sine
       if (slack >= 0.0) {
         const double ab = std::fabs(B), om = motion.omega;
         const double gl = z - B * ps - ab * slack, fl = vz - B * om * pcs - ab * om * slack;
-        if (gl > 0.0 && gl + std::min(fl, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+        if (gl > 0.0 && gl + std::min(fl, 0.0) * L - 0.5 * M * L * L > 0.0) {
+          clear = std::min(clear, out_until(gl, fl, M));
+          continue;
+        }
       }
       if (osc && !phase0) {
         plane_phase(t0_ + t - origin, sn0, cs0);
@@ -581,7 +598,11 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       const double gp = z - B * sn0;
       const double fp = vz - B * cs0;
       if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
-      if (gp > 0.0 && gp + std::min(fp, 0.0) * L - 0.5 * M * L * L > 0.0) continue;
+      if (gp > 0.0 && gp + std::min(fp, 0.0) * L - 0.5 * M * L * L > 0.0) {
+        clear = std::min(clear, out_until(gp, fp, M));
+        continue;
+      }
+      clear = tend;
       bool recheck = false;
       const double tc = osc ? oscillating_plane(w, t, tend, t, x, v, radius, sn0, cs0, recheck)
                             : contact(w, t, tend, x, v, radius, recheck);
@@ -591,6 +612,7 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       }
       continue;
     }
+    clear = tend;    // (other surfaces: the window only)
     double y[3], u[3];
     relative(w, t, t, x, v, y, u);    // the wall state is cached for contact()
     const double gp = gap_at(w, y, radius);
@@ -609,6 +631,7 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       which = recheck ? RECHECK : static_cast<int>(s);
     }
   }
+  if (best < 0.0) clear_ = std::max(clear, tend);
   return best;
 }
 

@@ -89,6 +89,7 @@ class Wall : public EventSource {
                        double mass, double radius, const SourceContact &c) override;
   double penetration(int i, const double *x, double radius, double t) override;
   bool may_reach(const double *c, double radius, double margin) const override;
+  double clear_until() const override { return clear_; }
 
  private:
   double t0_ = 0.0, T_ = 0.0, g_[3] = {0.0, 0.0, 0.0};
@@ -104,6 +105,7 @@ class Wall : public EventSource {
   // soon after it bound the plane's position and speed without a sine of their own
   static constexpr double REF_SPAN = 0.05;    // radians of phase a reference serves
   double ref_t_ = -1e300, ref_s_ = 0.0, ref_c_ = 0.0;
+  double clear_ = -1.0;    // the last predict()'s clear time (clear_until)
   bool ref_ok_ = false;
   void phase_reference(double t);
   // the wall state at the last motion time asked for (predictions of one sphere share it)

@@ -412,9 +412,10 @@ TEST(WallVibrated, BouncingBallMap)
 }
 
 // Wall::predict bounds an oscillating plane's phase from a recent reference to rule planes out
-// without a sine of its own. It must never rule out a contact: many successive predictions at
-// times that reuse the reference (up to its span) for spheres just above a vibrated plate and
-// just below a vibrated lid, against a fine scan of the exact gap over each window.
+// without a sine of its own, and says how long a sphere it ruled out stays clear. Neither may
+// miss a contact: many successive predictions at times that reuse the reference (up to its
+// span) for spheres just above a vibrated plate and just below a vibrated lid, against a fine
+// scan of the exact gap over each window and up to each clear time.
 TEST(WallVibrated, PredictionsNeverMissAContactOfAnOscillatingPlane)
 {
   const double R = 0.5, w = 2.0 * M_PI * 3.0, A = 0.05, g = 1.0;
@@ -432,7 +433,7 @@ TEST(WallVibrated, PredictionsNeverMissAContactOfAnOscillatingPlane)
   auto plate = [&](double tau) {    // base plate height at drift time tau
     return A * std::sin(w * (t0 + tau) + 0.7);
   };
-  int contacts = 0, none = 0;
+  int contacts = 0, none = 0, beyond = 0;
   double t = 0.0;
   for (int k = 0; k < 4000; k++) {
     t += u(rng) * 0.02 / w;    // a few per reference span
@@ -464,9 +465,24 @@ TEST(WallVibrated, PredictionsNeverMissAContactOfAnOscillatingPlane)
       none++;
       EXPECT_TRUE(tc < 0.0 || which == EventSource::RECHECK) << "prediction " << k;
     }
+    // without contact the wall may say the sphere stays clear beyond the window: the exact gap
+    // stays open until then
+    if (tc < 0.0) {
+      const double clear = wall.clear_until();
+      ASSERT_GE(clear, t + L);
+      if (clear > t + 1.5 * L) beyond++;
+      const double span = std::min(clear, t + 5.0 / w) - t;
+      for (int m = 0; m <= nscan; m++) {
+        const double tau = t + span * m / nscan, h = tau - t;
+        const double z = x[2] + v[2] * h - 0.5 * g * h * h;
+        const double gb = z - R - plate(tau), gl = plate(tau) + 2.0 * R + 0.1 - z - R;
+        ASSERT_GT(std::min(gb, gl), 0.0) << "closes before its clear time, prediction " << k;
+      }
+    }
   }
   EXPECT_GT(contacts, 300);
   EXPECT_GT(none, 500);
+  EXPECT_GT(beyond, 200);
 }
 
 // A completely inelastic ball on a vibrated plate lifts off only when A w^2 / g > 1.
