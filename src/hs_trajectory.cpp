@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -87,11 +89,209 @@ namespace {
     return true;
   }
 
+  // which dump columns hold what (text and binary dumps alike)
+  struct Columns {
+    int mode = 0;    // 0 unwrapped, 1 wrapped (+image), 2 scaled (+image)
+    bool images = false;
+    int id = -1, pos[3] = {-1, -1, -1}, im[3] = {-1, -1, -1}, rad = -1, dia = -1, type = -1;
+  };
+
+  bool map_columns(const std::vector<std::string> &cols, Columns &m, std::string &err)
+  {
+    std::map<std::string, int> c;
+    for (size_t k = 0; k < cols.size(); k++) c[cols[k]] = static_cast<int>(k);
+    auto has = [&](const char *s) {
+      return c.count(s) > 0;
+    };
+    if (has("xu") && has("yu") && has("zu"))
+      m.mode = 0;
+    else if (has("x") && has("y") && has("z"))
+      m.mode = 1;
+    else if (has("xs") && has("ys") && has("zs"))
+      m.mode = 2;
+    else {
+      err = "dump needs columns xu yu zu, x y z or xs ys zs";
+      return false;
+    }
+    if (!has("id")) {
+      err = "dump needs an id column";
+      return false;
+    }
+    const char *names[3][3] = {{"xu", "yu", "zu"}, {"x", "y", "z"}, {"xs", "ys", "zs"}};
+    const char *im[3] = {"ix", "iy", "iz"};
+    m.images = has("ix") && has("iy") && has("iz");
+    m.id = c["id"];
+    for (int a = 0; a < 3; a++) {
+      m.pos[a] = c[names[m.mode][a]];
+      if (m.images) m.im[a] = c[im[a]];
+    }
+    m.rad = has("radius") ? c["radius"] : -1;
+    m.dia = has("diameter") ? c["diameter"] : -1;
+    m.type = has("type") ? c["type"] : -1;
+    return true;
+  }
+
+  // One row of a frame: val(k, v) gives column k's value (false if it is not a number).
+  template <class Val>
+  bool take_row(const Columns &m, const Val &val, const double *lo, const double *hi,
+                const bool *periodic, std::vector<long long> &id, std::vector<double> &xyz,
+                std::vector<double> &wrp, std::vector<double> &rad, std::vector<int> &typ)
+  {
+    double v;
+    if (!val(m.id, v)) return false;
+    id.push_back(std::llround(v));
+    for (int a = 0; a < 3; a++) {
+      if (!val(m.pos[a], v)) return false;
+      const double L = hi[a] - lo[a];
+      if (m.mode == 2) v = lo[a] + v * L;
+      double wv = v;
+      if (m.mode == 0 && periodic[a]) wv = v - L * std::floor((v - lo[a]) / L);
+      wrp.push_back(wv);
+      double k = 0.0;
+      if (m.mode > 0 && m.images && val(m.im[a], k)) v += k * L;
+      xyz.push_back(v);
+    }
+    double r = 1.0;
+    if (m.rad >= 0 && val(m.rad, v)) r = v;
+    if (m.dia >= 0 && val(m.dia, v)) r = 0.5 * v;
+    rad.push_back(r);
+    typ.push_back(m.type >= 0 && val(m.type, v) ? static_cast<int>(std::lround(v)) : 1);
+    return true;
+  }
+
+  // LAMMPS binary dump (dump custom to a file ending in .bin, format revision 2): frames of a
+  // header (magic string, endianness, revision, step, atoms, box, columns) and chunks of doubles
+  bool read_binary_dump(std::istream &in, Trajectory &t, std::string &err)
+  {
+    auto get = [&](void *p, size_t n) {
+      in.read(static_cast<char *>(p), static_cast<std::streamsize>(n));
+      return static_cast<size_t>(in.gcount()) == n;
+    };
+    std::vector<double> buf;
+    for (int frame = 0;; frame++) {
+      int64_t marker;
+      if (!get(&marker, 8)) {
+        if (in.gcount() == 0) break;    // end of file
+        err = "binary dump: truncated header of frame " + std::to_string(frame);
+        return false;
+      }
+      const std::string where = "binary dump frame " + std::to_string(frame) + ": ";
+      char magic[64];
+      if (marker >= 0 || -marker > 60 || !get(magic, static_cast<size_t>(-marker)) ||
+          std::string(magic, static_cast<size_t>(-marker)) != "DUMPCUSTOM") {
+        err = where + "not a LAMMPS binary dump of format revision 2 or later (DUMPCUSTOM)";
+        return false;
+      }
+      int endian, revision, triclinic, boundary[6], nfield, len;
+      int64_t step, natoms;
+      double box[6];
+      bool ok = get(&endian, 4) && get(&revision, 4);
+      if (ok && endian != 1) {
+        err = where + "written with the other byte order";
+        return false;
+      }
+      ok = ok && get(&step, 8) && get(&natoms, 8) && get(&triclinic, 4);
+      if (ok && triclinic != 0) {
+        err = where + "triclinic boxes are not supported";
+        return false;
+      }
+      ok = ok && get(boundary, sizeof(boundary)) && get(box, sizeof(box)) && get(&nfield, 4);
+      std::string units, cols;
+      ok = ok && get(&len, 4) && len >= 0 && len < 256;
+      if (ok && len > 0) {
+        units.resize(len);
+        ok = get(&units[0], len);
+      }
+      char tflag = 0;
+      double time = 0.0;
+      ok = ok && get(&tflag, 1) && (!tflag || get(&time, 8));
+      ok = ok && get(&len, 4) && len > 0 && len < 65536;
+      if (ok) {
+        cols.resize(len);
+        ok = get(&cols[0], len);
+      }
+      int nchunk = 0;
+      ok = ok && get(&nchunk, 4) && nchunk >= 0 && natoms >= 0;
+      if (!ok) {
+        err = where + "truncated or corrupt header";
+        return false;
+      }
+      const auto names = split(cols);
+      if (static_cast<int>(names.size()) != nfield) {
+        err = where + "column names do not match the " + std::to_string(nfield) + " fields";
+        return false;
+      }
+      Columns m;
+      if (!map_columns(names, m, err)) return false;
+      buf.clear();
+      for (int c = 0; c < nchunk; c++) {
+        int nd;
+        if (!get(&nd, 4) || nd < 0) {
+          err = where + "truncated chunk";
+          return false;
+        }
+        const size_t at = buf.size();
+        buf.resize(at + nd);
+        if (nd > 0 && !get(&buf[at], sizeof(double) * nd)) {
+          err = where + "truncated chunk";
+          return false;
+        }
+      }
+      if (buf.size() != static_cast<size_t>(natoms) * nfield) {
+        err = where + std::to_string(buf.size()) + " values for " + std::to_string(natoms) +
+            " atoms of " + std::to_string(nfield) + " fields";
+        return false;
+      }
+      double lo[3], hi[3];
+      for (int a = 0; a < 3; a++) {
+        lo[a] = box[2 * a];
+        hi[a] = box[2 * a + 1];
+        t.periodic[a] = boundary[2 * a] == 0;
+      }
+      std::vector<long long> id;
+      std::vector<double> xyz, wrp, rad;
+      std::vector<int> typ;
+      for (int64_t k = 0; k < natoms; k++) {
+        const double *row = &buf[static_cast<size_t>(k) * nfield];
+        take_row(
+            m,
+            [&](int col, double &v) {
+              v = row[col];
+              return true;
+            },
+            lo, hi, t.periodic, id, xyz, wrp, rad, typ);
+      }
+      if (m.rad >= 0 || m.dia >= 0) t.has_radius = true;
+      if (t.nframes == 0)
+        for (int a = 0; a < 3; a++) {
+          t.lo[a] = lo[a];
+          t.hi[a] = hi[a];
+        }
+      if (!add_frame(t, static_cast<double>(step), id, xyz, wrp, rad, typ, err)) return false;
+    }
+    if (t.nframes == 0) {
+      err = "no frames";
+      return false;
+    }
+    return true;
+  }
+
 }    // namespace
 
 bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err)
 {
   t = Trajectory();
+  // a binary dump starts with a negative 64-bit marker (minus the magic string's length)
+  {
+    char head[8];
+    in.read(head, 8);
+    const bool full = in.gcount() == 8;
+    int64_t marker = 0;
+    if (full) std::memcpy(&marker, head, 8);
+    in.clear();
+    in.seekg(0);
+    if (full && marker < 0 && marker > -64) return read_binary_dump(in, t, err);
+  }
   std::string line;
   int lineno = 0;
   auto next = [&](std::string &l) {
@@ -141,30 +341,9 @@ bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err)
       return false;
     }
     const auto cols = split(line.substr(11));
-    std::map<std::string, int> c;
-    for (size_t k = 0; k < cols.size(); k++) c[cols[k]] = static_cast<int>(k);
-    auto has = [&](const char *s) {
-      return c.count(s) > 0;
-    };
-    int mode;    // 0 unwrapped, 1 wrapped (+image), 2 scaled (+image)
-    if (has("xu") && has("yu") && has("zu"))
-      mode = 0;
-    else if (has("x") && has("y") && has("z"))
-      mode = 1;
-    else if (has("xs") && has("ys") && has("zs"))
-      mode = 2;
-    else {
-      err = "dump needs columns xu yu zu, x y z or xs ys zs";
-      return false;
-    }
-    if (!has("id")) {
-      err = "dump needs an id column";
-      return false;
-    }
-    const char *names[3][3] = {{"xu", "yu", "zu"}, {"x", "y", "z"}, {"xs", "ys", "zs"}};
-    const bool images = has("ix") && has("iy") && has("iz");
-    const int crad = has("radius") ? c["radius"] : -1, cdia = has("diameter") ? c["diameter"] : -1;
-    if (crad >= 0 || cdia >= 0) t.has_radius = true;
+    Columns m;
+    if (!map_columns(cols, m, err)) return false;
+    if (m.rad >= 0 || m.dia >= 0) t.has_radius = true;
     std::vector<long long> id;
     std::vector<double> xyz, wrp, rad;
     std::vector<int> typ;
@@ -178,29 +357,13 @@ bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err)
         err = "line " + std::to_string(lineno) + ": too few columns";
         return false;
       }
-      id.push_back(std::atoll(w[c["id"]].c_str()));
-      for (int a = 0; a < 3; a++) {
-        double v;
-        if (!to_double(w[c[names[mode][a]]], v)) {
-          err = "line " + std::to_string(lineno) + ": bad coordinate";
-          return false;
-        }
-        const double L = hi[a] - lo[a];
-        if (mode == 2) v = lo[a] + v * L;
-        double wv = v;
-        if (mode == 0 && t.periodic[a]) wv = v - L * std::floor((v - lo[a]) / L);
-        wrp.push_back(wv);
-        if (mode > 0 && images) {
-          const char *im[3] = {"ix", "iy", "iz"};
-          v += std::atof(w[c[im[a]]].c_str()) * L;
-        }
-        xyz.push_back(v);
+      const auto val = [&](int col, double &v) {
+        return to_double(w[col], v);
+      };
+      if (!take_row(m, val, lo, hi, t.periodic, id, xyz, wrp, rad, typ)) {
+        err = "line " + std::to_string(lineno) + ": bad number";
+        return false;
       }
-      double r = 1.0;
-      if (crad >= 0) r = std::atof(w[crad].c_str());
-      if (cdia >= 0) r = 0.5 * std::atof(w[cdia].c_str());
-      rad.push_back(r);
-      typ.push_back(has("type") ? std::atoi(w[c["type"]].c_str()) : 1);
     }
     if (t.nframes == 0)
       for (int a = 0; a < 3; a++) {

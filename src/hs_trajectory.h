@@ -6,7 +6,8 @@
 // Trajectories for offline analysis (LAMMPS-free): LAMMPS text dumps and plain tables of
 // tracked particles.
 //
-// LAMMPS dump (dump custom/atom, text): per frame ITEM: TIMESTEP, NUMBER OF ATOMS, BOX BOUNDS
+// LAMMPS dump (dump custom/atom, text; or dump custom binary, format revision 2, recognised by
+// its first bytes): per frame ITEM: TIMESTEP, NUMBER OF ATOMS, BOX BOUNDS
 // (orthogonal) and ATOMS with columns id and positions: xu yu zu (unwrapped), or x y z with
 // optional ix iy iz image flags, or xs ys zs (scaled, with image flags if present); optional
 // radius (or diameter) and type.

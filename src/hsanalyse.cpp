@@ -3,8 +3,8 @@
    Copyright (C) 2026 The HARDSPHERE developers. GPL-2.0, see LICENSE.
 ------------------------------------------------------------------------- */
 
-// hsanalyse: the HARDSPHERE analyses on a trajectory file (LAMMPS text dump, or a table of
-// tracked particles with --table), with the same kernels as the LAMMPS styles.
+// hsanalyse: the HARDSPHERE analyses on a trajectory file (LAMMPS text or binary dump, or a
+// table of tracked particles with --table), with the same kernels as the LAMMPS styles.
 //   hsanalyse psi6 FILE [--k N | --cutoff RC] [--plane x|y|z] [--threshold T]
 //   hsanalyse psi6-atom FILE --frame F [same options]
 //   hsanalyse msd FILE [--plane x|y|z] [--lags all|M]
@@ -59,7 +59,7 @@ int main(int argc, char **argv)
   for (const auto &o : opt)
     if (std::find(known.begin(), known.end(), o.first) == known.end())
       return fail("unknown option --" + o.first);
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) return fail("cannot open " + file);
   Trajectory t;
   std::string err;

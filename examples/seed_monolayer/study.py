@@ -29,6 +29,7 @@ import csv
 import math
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import time
@@ -41,6 +42,10 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 G0 = 9.8
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 from hslammps import build_env  # noqa: E402
+
+# the trajectory of every run: LAMMPS's binary dump (hsanalyse reads it as it reads text
+# dumps; formatting text was 7 % of a run's time)
+TRAJ = "traj.bin"
 
 # Table 2 of the paper: small-particle share of the covered area (%), total coverage (%),
 # number of particles
@@ -170,7 +175,7 @@ class Runner:
         row.update(self.analyse(d, fps))
         run_maps(d, row)
         if not self.args.keep_traj:
-            for f in ("traj.dump", "tracer.dump"):
+            for f in (TRAJ, "tracer.dump"):
                 os.remove(os.path.join(d, f))
         return row
 
@@ -184,7 +189,7 @@ class Runner:
     def analyse(self, d, fps):
         """Grain boundaries, MSD and cage breaking, van Hove r*, strings, speeds."""
         res = {}
-        self.hs(d, "psi6.txt", "psi6", "traj.dump")
+        self.hs(d, "psi6.txt", "psi6", TRAJ)
         psi = np.loadtxt(os.path.join(d, "psi6.txt"), ndmin=2)
         # the paper measures the grain-boundary coverage about once per second
         every = max(1, int(round(fps)))
@@ -194,9 +199,9 @@ class Runner:
         res["gb_small_share"] = float(np.mean(psi[::every, 4]))
         res["psi6_mean"] = float(np.mean(psi[::every, 2]))
         nfr = psi.shape[0]
-        self.hs(d, "psi6_first.txt", "psi6-atom", "traj.dump", "--frame", "0")
-        self.hs(d, "psi6_last.txt", "psi6-atom", "traj.dump", "--frame", str(nfr - 1))
-        self.hs(d, "msd.txt", "msd", "traj.dump", "--plane", "z", "--lags", "all")
+        self.hs(d, "psi6_first.txt", "psi6-atom", TRAJ, "--frame", "0")
+        self.hs(d, "psi6_last.txt", "psi6-atom", TRAJ, "--frame", str(nfr - 1))
+        self.hs(d, "msd.txt", "msd", TRAJ, "--plane", "z", "--lags", "all")
         msd = np.loadtxt(os.path.join(d, "msd.txt"), ndmin=2)
         dt_frame = 1.0 / fps
         lag = msd[:, 0]
@@ -223,14 +228,14 @@ class Runner:
         res["msd_plateau_mm2"] = float(msd[pos][j, 2] * 1e6)
         i1 = np.argmin(abs(t - 1.0))
         res["msd_1s_mm2"] = float(msd[i1, 2] * 1e6)
-        self.hs(d, "vanhove.txt", "vanhove", "traj.dump", "--plane", "z", "--lag", str(tstar))
+        self.hs(d, "vanhove.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(tstar))
         head = open(os.path.join(d, "vanhove.txt")).readline()
         rstar = float(head.split("r* = ")[1].split(")")[0])
         res["rstar_mm"] = rstar * 1e3
         if rstar > 0:
-            self.hs(d, "strings.txt", "strings", "traj.dump", "--plane", "z", "--lag",
+            self.hs(d, "strings.txt", "strings", TRAJ, "--plane", "z", "--lag",
                     str(tstar), "--rstar", repr(rstar))
-            self.hs(d, "strings_hist.txt", "strings", "traj.dump", "--plane", "z", "--lag",
+            self.hs(d, "strings_hist.txt", "strings", TRAJ, "--plane", "z", "--lag",
                     str(tstar), "--rstar", repr(rstar), "--histogram", "1")
             st = np.loadtxt(os.path.join(d, "strings.txt"), ndmin=2)
             res["mobile_per_frame"] = float(np.mean(st[:, 2]))
@@ -310,9 +315,54 @@ class Runner:
                 w.writerow(r)
 
 
+def binary_frames(path, which):
+    """Frames number 'which' (indices, negative from the end) of a LAMMPS binary dump (dump
+    custom to a file ending in .bin, format revision 2), as read_dump gives them; the frames
+    between are skipped, not read."""
+    heads = []
+    with open(path, "rb") as f:
+        size = os.fstat(f.fileno()).st_size
+        while f.tell() < size:
+            start = f.tell()
+            (marker,) = struct.unpack("<q", f.read(8))
+            magic = f.read(-marker) if -64 < marker < 0 else b""
+            if magic != b"DUMPCUSTOM":
+                raise ValueError(f"{path}: not a LAMMPS binary dump (revision 2 or later)")
+            endian, _rev, step, natoms, tri = struct.unpack("<iiqqi", f.read(28))
+            if endian != 1 or tri != 0:
+                raise ValueError(f"{path}: other byte order or a triclinic box")
+            f.read(24 + 48)
+            (nfield,) = struct.unpack("<i", f.read(4))
+            (nu,) = struct.unpack("<i", f.read(4))
+            f.read(nu)
+            if f.read(1) != b"\0":
+                f.read(8)
+            (nc,) = struct.unpack("<i", f.read(4))
+            cols = f.read(nc).decode().split()
+            (nchunk,) = struct.unpack("<i", f.read(4))
+            chunks = []
+            for _ in range(nchunk):
+                (nd,) = struct.unpack("<i", f.read(4))
+                chunks.append((f.tell(), nd))
+                f.seek(8 * nd, 1)
+            heads.append((start, step, natoms, nfield, cols, chunks))
+        out = []
+        for k in which:
+            _, step, natoms, nfield, cols, chunks = heads[k]
+            vals = []
+            for at, nd in chunks:
+                f.seek(at)
+                vals.append(np.frombuffer(f.read(8 * nd), dtype="<f8"))
+            rows = np.concatenate(vals).reshape(natoms, nfield)
+            out.append((step, rows[np.argsort(rows[:, 0])], cols))
+    return out
+
+
 def first_last_frames(path):
-    """The first and the last frame of a LAMMPS text dump, as read_dump gives them, without
-    parsing the frames between."""
+    """The first and the last frame of a LAMMPS dump (text, or binary: *.bin), as read_dump
+    gives them, without parsing the frames between."""
+    if path.endswith(".bin"):
+        return binary_frames(path, [0, -1])
     first, last = [], []
     with open(path) as f:
         cur = None
@@ -452,7 +502,7 @@ def run_maps(d, r):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fr = first_last_frames(os.path.join(d, "traj.dump"))
+    fr = first_last_frames(os.path.join(d, TRAJ))
     fig, ax = plt.subplots(1, 2, figsize=(12, 5.6))
     for a, (k, title, fname) in zip(ax, ((0, "initial positions (Fig. 4)", "psi6_first.txt"),
                                         (-1, "end of the run (Figs. 3, 5)", "psi6_last.txt"))):
