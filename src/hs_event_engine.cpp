@@ -283,17 +283,19 @@ HS_ALWAYS_INLINE double EventEngine::pair_time(int a, int b, const double *off, 
     }
   }
   double dx[3], dv[3];
+  // dx = (x_b - x_a) + off: swapping the pair negates it exactly, so the contact time does not
+  // depend on the order (predict_pairs_lanes relies on it)
   if (alater) {
-    dx[0] = x0 + off[0] - late.x[0];
-    dx[1] = x1 + off[1] - late.x[1];
-    dx[2] = x2 + off[2] - late.x[2];
+    dx[0] = (x0 - late.x[0]) + off[0];
+    dx[1] = (x1 - late.x[1]) + off[1];
+    dx[2] = (x2 - late.x[2]) + off[2];
     dv[0] = v0 - late.v[0];
     dv[1] = v1 - late.v[1];
     dv[2] = v2 - late.v[2];
   } else {
-    dx[0] = late.x[0] + off[0] - x0;
-    dx[1] = late.x[1] + off[1] - x1;
-    dx[2] = late.x[2] + off[2] - x2;
+    dx[0] = (late.x[0] - x0) + off[0];
+    dx[1] = (late.x[1] - x1) + off[1];
+    dx[2] = (late.x[2] - x2) + off[2];
     dv[0] = late.v[0] - v0;
     dv[1] = late.v[1] - v1;
     dv[2] = late.v[2] - v2;
@@ -352,7 +354,9 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
 // approaches and which of its anchors is later are data, not jumps (the scalar loop
 // mispredicted them about every other neighbour). Both spheres are taken to the later anchor
 // (the later one by a step of zero, which changes no bit) and every operation is the scalar
-// loop's in its order, so the contact times are the same to the last bit (tested).
+// loop's in its order (the pair taken from i to j, whose relative position is exactly the
+// negated canonical one when j comes first), so the contact times are the same to the last
+// bit (tested).
 void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_img)
 {
   double best = 1e300;
@@ -362,7 +366,6 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
   const size_t nn = nbi.size();
   if (!voided(i) && nn > 0) {
     const Sphere &si = sp_[i];
-    const int64_t tagi = tag[i];
     const double *len = local_ ? plen_ : len_;
     const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
     const __m128d sign = _mm_set1_pd(-0.0);
@@ -375,9 +378,6 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
     const __m128d ri = _mm_set1_pd(radius[i]);
     const __m128d two = _mm_set1_pd(2.0), margin = _mm_set1_pd(1.0 + 1e-9),
                   tiny = _mm_set1_pd(1e-12);
-    auto blend = [](__m128d m, __m128d a, __m128d b) {    // m ? a : b, per lane
-      return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
-    };
     if (cand_.size() < nn + 2) cand_.resize(nn + 2);
     Candidate *cand = cand_.data();
     int nc = 0;
@@ -385,14 +385,10 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       const Neighbour &e0 = nbi[k], &e1 = nbi[k + 1 < nn ? k + 1 : k];
       const int j0 = e0.j, j1 = e1.j;
       const Sphere &s0 = sp_[j0], &s1 = sp_[j1];
-      // j's image offsets, and which sphere of each pair comes first (the order the scalar
-      // arithmetic follows)
+      // j's image offsets
       double o0[3] = {0.0, 0.0, 0.0}, o1[3] = {0.0, 0.0, 0.0};
       if (e0.img != ZERO_IMAGE) image_offset(e0.img, len, o0);
       if (e1.img != ZERO_IMAGE) image_offset(e1.img, len, o1);
-      const int64_t f0 = -static_cast<int64_t>(tagi < tag[j0] || (tagi == tag[j0] && i < j0));
-      const int64_t f1 = -static_cast<int64_t>(tagi < tag[j1] || (tagi == tag[j1] && i < j1));
-      const __m128d fi = _mm_castsi128_pd(_mm_set_epi64x(f1, f0));    // i first
       // the neighbours' states, one per lane
       const __m128d a01 = _mm_loadu_pd(s0.x), b01 = _mm_loadu_pd(s1.x);
       const __m128d a2v0 = _mm_loadu_pd(s0.x + 2), b2v0 = _mm_loadu_pd(s1.x + 2);
@@ -420,18 +416,15 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       vj0 = _mm_add_pd(vj0, _mm_mul_pd(gx, hj));
       vj1 = _mm_add_pd(vj1, _mm_mul_pd(gy, hj));
       vj2 = _mm_add_pd(vj2, _mm_mul_pd(gz, hj));
-      // dx = (x_b + off_ab) - x_a and dv = v_b - v_a with a the first of the pair; off is j's
-      // offset from i, negated when j comes first
-      const __m128d osg = _mm_andnot_pd(fi, sign);
-      const __m128d off0 = _mm_xor_pd(_mm_set_pd(o1[0], o0[0]), osg);
-      const __m128d off1 = _mm_xor_pd(_mm_set_pd(o1[1], o0[1]), osg);
-      const __m128d off2 = _mm_xor_pd(_mm_set_pd(o1[2], o0[2]), osg);
-      const __m128d dx0 = _mm_sub_pd(_mm_add_pd(blend(fi, xj0, pi0), off0), blend(fi, pi0, xj0));
-      const __m128d dx1 = _mm_sub_pd(_mm_add_pd(blend(fi, xj1, pi1), off1), blend(fi, pi1, xj1));
-      const __m128d dx2 = _mm_sub_pd(_mm_add_pd(blend(fi, xj2, pi2), off2), blend(fi, pi2, xj2));
-      const __m128d dv0 = _mm_sub_pd(blend(fi, vj0, ui0), blend(fi, ui0, vj0));
-      const __m128d dv1 = _mm_sub_pd(blend(fi, vj1, ui1), blend(fi, ui1, vj1));
-      const __m128d dv2 = _mm_sub_pd(blend(fi, vj2, ui2), blend(fi, ui2, vj2));
+      // dx = (x_j - x_i) + off and dv = v_j - v_i: the negation of the canonical pair's (first
+      // sphere a, dx = (x_b - x_a) + off_ab) when j comes first, exactly, and so the same
+      // contact time
+      const __m128d dx0 = _mm_add_pd(_mm_sub_pd(xj0, pi0), _mm_set_pd(o1[0], o0[0]));
+      const __m128d dx1 = _mm_add_pd(_mm_sub_pd(xj1, pi1), _mm_set_pd(o1[1], o0[1]));
+      const __m128d dx2 = _mm_add_pd(_mm_sub_pd(xj2, pi2), _mm_set_pd(o1[2], o0[2]));
+      const __m128d dv0 = _mm_sub_pd(vj0, ui0);
+      const __m128d dv1 = _mm_sub_pd(vj1, ui1);
+      const __m128d dv2 = _mm_sub_pd(vj2, ui2);
       // pair_contact_time, operation for operation
       const __m128d b =
           _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx0, dv0), _mm_mul_pd(dx1, dv1)), _mm_mul_pd(dx2, dv2));
