@@ -534,7 +534,8 @@ void EventEngine::predict_source(int i, int s, double t)
       ts = 1e300;    // never, on this trajectory
       return;
     }
-    double kc = std::floor((clear - a) / H);
+    // (any window start at or before the clear time will do: a product, not a quotient)
+    double kc = std::floor((clear - a) * inv_window_);
     if (a + kc * H > clear) kc -= 1.0;
     const double wc = a + kc * H;
     if (wc > w1) ts = wc;
@@ -1096,6 +1097,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     return st;
   }
   T_ = T;
+  inv_window_ = 1.0 / (params_.source_horizon * T);
   if (local_) {
     if (hist_.size() < static_cast<size_t>(n)) hist_.resize(n);
     for (int i = 0; i < n; i++) hist_[i].clear();

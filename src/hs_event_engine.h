@@ -346,6 +346,7 @@ class EventEngine {
   bool keep_epoch_ = false, first_ = true;
   std::vector<double> wprev_;
   double epoch_ = 0.0, tend_ = 0.0, T_ = 0.0, delta_ = 0.0, rmax_ = 0.0;
+  double inv_window_ = 0.0;    // 1 / (source_horizon T_)
   double g_[3] = {0, 0, 0}, gabs_ = 0.0;
   double len_[3] = {0, 0, 0}, boxlo_[3] = {0, 0, 0}, boxhi_[3] = {0, 0, 0};
   int ns_ = 0;    // number of sources
