@@ -493,7 +493,7 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
 // source_horizon steps counted from the sphere's anchor (its last change of trajectory), so
 // that the contact found depends only on the trajectory, not on when it is asked; a window
 // without contact ends with a RECHECK event that searches the next one.
-void EventEngine::predict_source(int i, int s, double t)
+void EventEngine::predict_source(int i, int s, double t, bool may_defer)
 {
   double &ts = st_[static_cast<size_t>(i) * ns_ + s];
   int &which = swhich_[static_cast<size_t>(i) * ns_ + s];
@@ -517,6 +517,17 @@ void EventEngine::predict_source(int i, int s, double t)
   double xl[3], vl[3];
   state_at(i, w0, xl, vl);
   int w = 0;
+  // the sphere's next other event: a search for contacts after it may wait (the source then
+  // asks to be called again when the contact could first come; what it finds then is the
+  // same, so only the work moves)
+  double next = 1e300;
+  if (may_defer && params_.defer_sources) {
+    next = std::min(sp_[i].texit, pj_[i] >= 0 ? pt_[i] : 1e300);
+    const double *sti = &st_[static_cast<size_t>(i) * ns_];
+    for (int q = 0; q < ns_; q++)
+      if (q != s) next = std::min(next, sti[q]);
+  }
+  sources_[s]->defer = next;
   const double tc = sources_[s]->predict(i, w0, w1, xl, vl, radius[i], w);
   if (tc >= w0 && tc < w1) {
     ts = std::max(tc, t);
@@ -546,8 +557,8 @@ void EventEngine::predict_source(int i, int s, double t)
 void EventEngine::predict(int i, double t, int skip, int64_t skip_img)
 {
   predict_shell(i, t);
-  for (int s = 0; s < ns_; s++) predict_source(i, s, t);
   predict_pairs(i, t, skip, skip_img);
+  for (int s = 0; s < ns_; s++) predict_source(i, s, t, true);
   update_key(i);
 }
 
@@ -698,14 +709,16 @@ void EventEngine::collide(int i, StepStats &st)
   }
   // the pair itself separates: it cannot meet again before one of them has another event.
   // Shells first: each pair prediction needs both spheres' exit times.
+  // Then the pairs, then the sources, which may leave a search for later when the sphere's
+  // next event comes first.
   predict_shell(a, t);
   predict_shell(b, t);
-  for (int s = 0; s < ns_; s++) {
-    predict_source(a, s, t);
-    predict_source(b, s, t);
-  }
   predict_pairs(a, t, b, img);
   predict_pairs(b, t, a, img_ba);
+  for (int s = 0; s < ns_; s++) {
+    predict_source(a, s, t, true);
+    predict_source(b, s, t, true);
+  }
   update_key(a);
   update_key(b);
 }
@@ -743,7 +756,7 @@ void EventEngine::collide_source(int i, int s, StepStats &st)
   if (swhich_[k] == EventSource::RECHECK) {
     // the source found nothing up to here: it looks further, nothing else changes
     st.rechecks++;
-    predict_source(i, s, t);
+    predict_source(i, s, t, true);
     update_key(i);
     return;
   }

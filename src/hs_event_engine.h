@@ -78,6 +78,8 @@ struct EngineParams {
   bool spin = true;                  // apply tangential impulses and update spins
   double shell = 0.5;                // neighbour-shell margin delta, in mean radii
   double source_horizon = 2.0;       // sources predict this many steps ahead at most
+  bool defer_sources = true;         // a source's search may wait for the sphere's next event
+                                     // (the same bits either way; false: for tests)
   bool lanes = true;                 // pair predictions two neighbours at a time (SSE2), the
                                      // same bits as one at a time (false: for tests)
 };
@@ -124,6 +126,11 @@ struct SourceResult {
 class EventSource {
  public:
   static constexpr int RECHECK = -1;    // 'which' of an event that only re-predicts the sphere
+  // Set by the engine before each predict(): the sphere's next other event. A source may leave
+  // the search for contacts after it for later: it then returns, with RECHECK, a time before
+  // which it is sure of no contact, and is asked again then (same window, same trajectory:
+  // the same contacts). 1e300: search now.
+  double defer = 1e300;
 
   virtual ~EventSource() = default;
   // Once per step (before its drifts), with the absolute start time and the step length.
@@ -432,7 +439,7 @@ class EventEngine {
     int k;
   };
   std::vector<Candidate> cand_;
-  void predict_source(int i, int s, double t);
+  void predict_source(int i, int s, double t, bool may_defer = false);
   void predict_shell(int i, double t);
   void predict(int i, double t, int skip = -1, int64_t skip_img = 0);
   void update_key(int i);

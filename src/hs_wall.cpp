@@ -543,12 +543,17 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   // of the gap stays above twice the contact tolerance until h (each searched surface: tend)
   const double ctol = 2.0 * this->tol * radius;
   double clear = 1e300;
-  auto out_until = [&](double g, double fp, double M) {
+  auto bound_until = [&](double g, double fp, double M) {    // t if the bound is not open
     const double m = std::min(fp, 0.0), e = g - ctol;
-    if (!(e > 0.0)) return tend;
+    if (!(e > 0.0)) return t;
     if (M > 0.0) return t + 2.0 * e / (-m + std::sqrt(m * m + 2.0 * M * e));
     return m < 0.0 ? t + e / (-m) : 1e300;
   };
+  auto out_until = [&](double g, double fp, double M) {    // (a plane clear for the window)
+    return std::max(bound_until(g, fp, M), tend);
+  };
+  // planes left for later (defer): clear until dclear
+  double dclear = 1e300;
   // planes at rest or oscillating: only the normal component, the plane's phase once
   const bool still = motion.kind == WallMotion::STATIC, osc = motion.kind == WallMotion::OSCILLATE;
   double sn0 = 0.0, cs0 = 0.0;
@@ -590,6 +595,12 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
           clear = std::min(clear, out_until(gl, fl, M));
           continue;
         }
+        // in reach, but not before the sphere's next event: searched later, if at all
+        const double hc = bound_until(gl, fl, M);
+        if (hc > t && hc >= defer) {
+          dclear = std::min(dclear, hc);
+          continue;
+        }
       }
       if (osc && !phase0) {
         plane_phase(t0_ + t - origin, sn0, cs0);
@@ -629,6 +640,16 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
     if (tc >= 0.0 && (best < 0.0 || tc < best)) {
       best = tc;
       which = recheck ? RECHECK : static_cast<int>(s);
+    }
+  }
+  if (dclear < 1e300) {
+    // some plane left for later: a contact found before it can be reached stands; otherwise
+    // the sphere is asked again when that plane could first be reached
+    if (dclear >= tend)
+      clear = std::min(clear, dclear);
+    else if (!(best >= 0.0 && best < dclear)) {
+      which = RECHECK;
+      return dclear;
     }
   }
   if (best < 0.0) clear_ = std::max(clear, tend);

@@ -433,7 +433,7 @@ TEST(WallVibrated, PredictionsNeverMissAContactOfAnOscillatingPlane)
   auto plate = [&](double tau) {    // base plate height at drift time tau
     return A * std::sin(w * (t0 + tau) + 0.7);
   };
-  int contacts = 0, none = 0, beyond = 0;
+  int contacts = 0, none = 0, beyond = 0, deferred = 0;
   double t = 0.0;
   for (int k = 0; k < 4000; k++) {
     t += u(rng) * 0.02 / w;    // a few per reference span
@@ -456,6 +456,25 @@ TEST(WallVibrated, PredictionsNeverMissAContactOfAnOscillatingPlane)
       const double gmin = std::min(gb, gl);
       deepest = std::min(deepest, gmin);
       if (first < 0.0 && gmin < -1e-9) first = tau;
+    }
+    // the same with the search allowed to wait for a next event within the window: either the
+    // same contact or a re-check time before any contact
+    {
+      const double clear0 = wall.clear_until();
+      wall.defer = t + u(rng) * L;
+      int which2 = -99;
+      const double tc2 = wall.predict(0, t, t + L, x, v, R, which2);
+      wall.defer = 1e300;
+      if (which2 == EventSource::RECHECK && which != EventSource::RECHECK) {
+        deferred++;
+        EXPECT_GT(tc2, t);
+        if (first >= 0.0) EXPECT_LE(tc2, first) << "deferred past a contact, prediction " << k;
+      } else {
+        EXPECT_EQ(tc2, tc) << "prediction " << k;
+        EXPECT_EQ(which2, which) << "prediction " << k;
+      }
+      wall.predict(0, t, t + L, x, v, R, which2);    // (clear_until as before)
+      EXPECT_EQ(wall.clear_until(), clear0);
     }
     if (first >= 0.0) {
       contacts++;
@@ -483,6 +502,73 @@ TEST(WallVibrated, PredictionsNeverMissAContactOfAnOscillatingPlane)
   EXPECT_GT(contacts, 300);
   EXPECT_GT(none, 500);
   EXPECT_GT(beyond, 200);
+  EXPECT_GT(deferred, 100);
+}
+
+// A source's search may wait until the sphere's next event (EngineParams::defer_sources); it
+// only moves work, never a contact: a shaken monolayer between a vibrated base and lid (as the
+// seed study's) with side walls, rough and inelastic, run with and without deferral, must give
+// the same collisions and states to the last bit.
+TEST(WallVibrated, DeferredSearchesChangeNoBit)
+{
+  const double R = 0.5, w = 2.0 * M_PI * 2.0, A = 4.5 / (w * w);    // Gamma 4.5 at g = 1
+  std::vector<double> pos;
+  for (double y = -3.9; y < 4.0; y += 1.04)
+    for (double x = -3.9; x < 4.0; x += 1.04) pos.insert(pos.end(), {x, y, R + 0.02});
+  int64_t coll[2] = {0, 0}, walls[2] = {0, 0};
+  std::vector<double> xs[2], vs[2], ws[2];
+  for (int k = 0; k < 2; k++) {
+    EventEngine eng;
+    std::mt19937_64 rng(3);
+    load_spheres(eng, pos, rng);
+    for (int i = 0; i < eng.n; i++) {
+      eng.v[3 * i + 2] *= 0.1;
+      if (i % 5 == 0) eng.radius[i] = 0.35;
+    }
+    CoeffTable coeffs;
+    coeffs.resize(1);
+    coeffs.en[3] = 0.5;
+    coeffs.et[3] = 0.9;
+    eng.set_coeffs(&coeffs);
+    EngineParams p;
+    p.tc = 1e-3;
+    p.defer_sources = k == 0;
+    eng.set_params(p);
+    Wall plates, sides;
+    plates.surfaces = {plane(0.0, 1.0), plane(2.0 * R + 0.1, -1.0)};
+    plates.motion.kind = WallMotion::OSCILLATE;
+    plates.motion.axis[2] = 1.0;
+    plates.motion.amplitude = A;
+    plates.motion.omega = w;
+    plates.en = 0.9;
+    plates.et = 0.9;
+    for (int d = 0; d < 2; d++)
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        WallSurface s;
+        s.n[0] = s.n[1] = s.n[2] = 0.0;
+        s.n[d] = -sgn;
+        s.p[d] = 4.5 * sgn;
+        sides.surfaces.push_back(s);
+      }
+    eng.add_source(&plates);
+    eng.add_source(&sides);
+    const double g[3] = {0.0, 0.0, -1.0}, dt = 0.01;
+    for (int s = 0; s < 3000; s++) {
+      const StepStats st = eng.step(dt, g, s * dt);
+      coll[k] += st.collisions;
+      walls[k] += st.source_events;
+    }
+    xs[k] = eng.x;
+    vs[k] = eng.v;
+    ws[k] = eng.w;
+  }
+  EXPECT_GT(coll[0], 500);
+  EXPECT_GT(walls[0], 5000);
+  EXPECT_EQ(coll[1], coll[0]);
+  EXPECT_EQ(walls[1], walls[0]);
+  EXPECT_EQ(xs[1], xs[0]);
+  EXPECT_EQ(vs[1], vs[0]);
+  EXPECT_EQ(ws[1], ws[0]);
 }
 
 // A completely inelastic ball on a vibrated plate lifts off only when A w^2 / g > 1.
