@@ -93,6 +93,16 @@ void load_spheres(EventEngine &e, const std::vector<double> &pos, std::mt19937_6
   e.set_box(lo, hi, per);
 }
 
+// the coefficients of one sphere type (e_n, e_t)
+CoeffTable one_type(double en, double et)
+{
+  CoeffTable c;
+  c.resize(1);
+  c.en[3] = en;
+  c.et[3] = et;
+  return c;
+}
+
 }    // namespace
 
 TEST(Root, QuadraticContactCases)
@@ -525,10 +535,7 @@ TEST(WallVibrated, DeferredSearchesChangeNoBit)
       eng.v[3 * i + 2] *= 0.1;
       if (i % 5 == 0) eng.radius[i] = 0.35;
     }
-    CoeffTable coeffs;
-    coeffs.resize(1);
-    coeffs.en[3] = 0.5;
-    coeffs.et[3] = 0.9;
+    CoeffTable coeffs = one_type(0.5, 0.9);
     eng.set_coeffs(&coeffs);
     EngineParams p;
     p.tc = 1e-3;
@@ -626,10 +633,7 @@ TEST(WallContainers, HoldSpheresFor1e6Steps)
       eng.radius[i] = (i % 4 == 0) ? 0.35 : 0.5;
       eng.mass[i] = std::pow(eng.radius[i], 3);
     }
-    CoeffTable coeffs;
-    coeffs.resize(1);
-    coeffs.en[3] = 0.7;
-    coeffs.et[3] = 0.4;
+    CoeffTable coeffs = one_type(0.7, 0.4);
     eng.set_coeffs(&coeffs);
     // dense beds under gravity need a collapse guard for wedged spheres (a sphere squeezed
     // between a wall and its neighbours): the TC model keeps rapid sequences elastic
