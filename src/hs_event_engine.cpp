@@ -20,6 +20,15 @@
 
 namespace HardSphere {
 
+namespace {
+  // floor of a window count: non-negative and far below 2^63 in practice, where truncation is
+  // the floor and needs no rounding-mode dance (SSE2 has no floor instruction)
+  inline double count_floor(double x)
+  {
+    return x >= 0.0 && x < 9e18 ? static_cast<double>(static_cast<int64_t>(x)) : std::floor(x);
+  }
+}    // namespace
+
 bool CoeffTable::any_rough() const
 {
   for (int i = 1; i <= ntypes; i++)
@@ -507,7 +516,7 @@ void EventEngine::predict_source(int i, int s, double t, bool may_defer)
     return;
   }
   const double a = sp_[i].t, H = params_.source_horizon * T_;
-  double k = std::floor((t - a) / H);
+  double k = count_floor((t - a) / H);
   if (!(k >= 0.0)) k = 0.0;
   double w0 = a + k * H, w1 = a + (k + 1.0) * H;
   if (w1 <= t) {    // t lies on a window's end (round-off): the next window
@@ -546,7 +555,7 @@ void EventEngine::predict_source(int i, int s, double t, bool may_defer)
       return;
     }
     // (any window start at or before the clear time will do: a product, not a quotient)
-    double kc = std::floor((clear - a) * inv_window_);
+    double kc = count_floor((clear - a) * inv_window_);
     if (a + kc * H > clear) kc -= 1.0;
     const double wc = a + kc * H;
     if (wc > w1) ts = wc;

@@ -540,20 +540,25 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   double best = -1.0;
   const double L = tend - t;
   // how long the planes ruled out stay out of reach: the lower bound g + min(f', 0) h - M h^2 / 2
-  // of the gap stays above twice the contact tolerance until h (each searched surface: tend)
+  // of the gap stays above twice the contact tolerance until h (each searched surface: tend);
+  // the bounds are kept and their roots taken only when the answer needs them
   const double ctol = 2.0 * this->tol * radius;
-  double clear = 1e300;
-  auto bound_until = [&](double g, double fp, double M) {    // t if the bound is not open
-    const double m = std::min(fp, 0.0), e = g - ctol;
+  auto bound_until = [&](const Bound &b) {    // t if the bound is not open
+    const double m = std::min(b.f, 0.0), e = b.g - ctol;
     if (!(e > 0.0)) return t;
-    if (M > 0.0) return t + 2.0 * e / (-m + std::sqrt(m * m + 2.0 * M * e));
+    if (b.M > 0.0) return t + 2.0 * e / (-m + std::sqrt(m * m + 2.0 * b.M * e));
     return m < 0.0 ? t + e / (-m) : 1e300;
   };
-  auto out_until = [&](double g, double fp, double M) {    // (a plane clear for the window)
-    return std::max(bound_until(g, fp, M), tend);
+  Bound cut[MAX_BOUNDS], later[MAX_BOUNDS];    // planes out of reach; planes left for later
+  int ncut = 0, nlater = 0;
+  bool searched = false;    // some surface searched over the window (clear only until tend)
+  double clear = 1e300, dclear = 1e300;    // (bounds beyond MAX_BOUNDS, taken at once)
+  auto ruled_out = [&](double g, double f, double M) {
+    if (ncut < MAX_BOUNDS)
+      cut[ncut++] = {g, f, M};
+    else
+      clear = std::min(clear, bound_until({g, f, M}));
   };
-  // planes left for later (defer): clear until dclear
-  double dclear = 1e300;
   // planes at rest or oscillating: only the normal component, the plane's phase once
   const bool still = motion.kind == WallMotion::STATIC, osc = motion.kind == WallMotion::OSCILLATE;
   double sn0 = 0.0, cs0 = 0.0;
@@ -582,7 +587,7 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       const double z = dot3(w.n, x) - pc_[s].np - radius, vz = dot3(w.n, v);
       const double glo = z - std::fabs(B), flo = vz - std::fabs(B) * motion.omega;
       if (osc && glo > 0.0 && glo + std::min(flo, 0.0) * L - 0.5 * M * L * L > 0.0) {
-        clear = std::min(clear, out_until(glo, flo, M));
+        ruled_out(glo, flo, M);
         continue;
       }
       // then with the plane where the reference puts it: lower bounds of the gap and of its
@@ -592,13 +597,17 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
         const double ab = std::fabs(B), om = motion.omega;
         const double gl = z - B * ps - ab * slack, fl = vz - B * om * pcs - ab * om * slack;
         if (gl > 0.0 && gl + std::min(fl, 0.0) * L - 0.5 * M * L * L > 0.0) {
-          clear = std::min(clear, out_until(gl, fl, M));
+          ruled_out(gl, fl, M);
           continue;
         }
-        // in reach, but not before the sphere's next event: searched later, if at all
-        const double hc = bound_until(gl, fl, M);
-        if (hc > t && hc >= defer) {
-          dclear = std::min(dclear, hc);
+        // in reach, but not before the sphere's next event (the bound, falling for h > 0,
+        // still open there): searched later, if at all
+        const double e = gl - ctol, hd = defer - t;
+        if (e > 0.0 && (hd <= 0.0 || e + std::min(fl, 0.0) * hd - 0.5 * M * hd * hd > 0.0)) {
+          if (nlater < MAX_BOUNDS)
+            later[nlater++] = {gl, fl, M};
+          else
+            dclear = std::min(dclear, bound_until({gl, fl, M}));
           continue;
         }
       }
@@ -610,10 +619,10 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       const double fp = vz - B * cs0;
       if (gp < -behind_tol * radius) note_violation(i, static_cast<int>(s), -gp, x);
       if (gp > 0.0 && gp + std::min(fp, 0.0) * L - 0.5 * M * L * L > 0.0) {
-        clear = std::min(clear, out_until(gp, fp, M));
+        ruled_out(gp, fp, M);
         continue;
       }
-      clear = tend;
+      searched = true;
       bool recheck = false;
       const double tc = osc ? oscillating_plane(w, t, tend, t, x, v, radius, sn0, cs0, recheck)
                             : contact(w, t, tend, x, v, radius, recheck);
@@ -623,7 +632,7 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       }
       continue;
     }
-    clear = tend;    // (other surfaces: the window only)
+    searched = true;    // (other surfaces: the window only)
     double y[3], u[3];
     relative(w, t, t, x, v, y, u);    // the wall state is cached for contact()
     const double gp = gap_at(w, y, radius);
@@ -642,9 +651,11 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       which = recheck ? RECHECK : static_cast<int>(s);
     }
   }
-  if (dclear < 1e300) {
-    // some plane left for later: a contact found before it can be reached stands; otherwise
-    // the sphere is asked again when that plane could first be reached
+  if (nlater > 0 || dclear < 1e300) {
+    // some plane left for later (its bound open past t): a contact found before it can be
+    // reached stands; otherwise the sphere is asked again when that plane could first be
+    // reached
+    for (int k = 0; k < nlater; k++) dclear = std::min(dclear, bound_until(later[k]));
     if (dclear >= tend)
       clear = std::min(clear, dclear);
     else if (!(best >= 0.0 && best < dclear)) {
@@ -652,7 +663,13 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
       return dclear;
     }
   }
-  if (best < 0.0) clear_ = std::max(clear, tend);
+  if (best < 0.0) {
+    if (searched)
+      clear = tend;
+    else
+      for (int k = 0; k < ncut; k++) clear = std::min(clear, bound_until(cut[k]));
+    clear_ = std::max(clear, tend);
+  }
   return best;
 }
 

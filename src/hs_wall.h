@@ -106,6 +106,11 @@ class Wall : public EventSource {
   static constexpr double REF_SPAN = 0.05;    // radians of phase a reference serves
   double ref_t_ = -1e300, ref_s_ = 0.0, ref_c_ = 0.0;
   double clear_ = -1.0;    // the last predict()'s clear time (clear_until)
+  // predict(): a plane's gap bound g + min(f, 0) h - M h^2 / 2 from time t
+  struct Bound {
+    double g, f, M;
+  };
+  static constexpr int MAX_BOUNDS = 8;
   bool ref_ok_ = false;
   void phase_reference(double t);
   // the wall state at the last motion time asked for (predictions of one sphere share it)
