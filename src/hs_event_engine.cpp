@@ -516,7 +516,8 @@ void EventEngine::predict_source(int i, int s, double t, bool may_defer)
     return;
   }
   const double a = sp_[i].t, H = params_.source_horizon * T_;
-  double k = count_floor((t - a) / H);
+  // (at the anchor itself, after the sphere's own events, the first window: no quotient)
+  double k = t == a ? 0.0 : count_floor((t - a) / H);
   if (!(k >= 0.0)) k = 0.0;
   double w0 = a + k * H, w1 = a + (k + 1.0) * H;
   if (w1 <= t) {    // t lies on a window's end (round-off): the next window
