@@ -199,6 +199,7 @@ int FixNVEHardsphere::setmask()
 
 void FixNVEHardsphere::init()
 {
+  engine_synced = false;
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR,
                "Fix nve/hardsphere requires atom attributes radius and rmass "
@@ -286,6 +287,7 @@ double FixNVEHardsphere::current_time() const
 
 void FixNVEHardsphere::setup(int /*vflag*/)
 {
+  engine_synced = false;
   // each run starts its predictions afresh (so that a run continued from a restart file
   // repeats the uninterrupted one exactly)
   engine->invalidate();
@@ -318,8 +320,9 @@ void FixNVEHardsphere::setup(int /*vflag*/)
 
 // The engine's spheres in atom-ID order: on one rank straight from the atom arrays, on several
 // from every rank's packed atoms.
-void FixNVEHardsphere::gather()
+void FixNVEHardsphere::gather(bool synced)
 {
+  engine_synced = false;
   const int nlocal = atom->nlocal;
   int *mask = atom->mask;
   tagint *atag = atom->tag;
@@ -396,42 +399,67 @@ void FixNVEHardsphere::gather()
   double *elast = engine->last_collision.data();
   char *eown = engine->owned.data();
   tagint *etag = engine_tags.data();
-  bool fresh = false;
-  auto fill = [&](int s, tagint tag, int type, const double *xa, const double *va, const double *wa,
-                  double r, double m, double lc, int mk, bool own) {
-    if (etag[s] != tag) {
-      etag[s] = tag;
-      fresh = true;
-    }
-    etype[s] = type;
-    HardSphere::copy3(xa, ex + 3 * s);
-    HardSphere::copy3(va, ev + 3 * s);
-    double *ws = ew + 3 * s;
-    ws[0] = wa ? wa[0] : 0.0;
-    ws[1] = wa ? wa[1] : 0.0;
-    ws[2] = wa ? wa[2] : 0.0;
-    erad[s] = r;
-    emass[s] = m;
-    elast[s] = lc;
-    emask[s] = mk;
-    eown[s] = own ? 1 : 0;
-  };
+  bool fresh = false, props = false;
+  const bool track = synced && one;
+  changed.clear();
   int *atype = atom->type;
-  for (int s = 0; s < n; s++) {
-    const int k = order[s];
-    const bool own = k >= mystart && k < myend;
-    if (own) slot_of[k - mystart] = s;
-    if (one) {
+  if (one) {
+    // straight from the atom arrays; what equals the engine's copy (on a step after a step:
+    // nearly everything) is not stored again, and what differs is noted for the engine
+    for (int s = 0; s < n; s++) {
+      const int k = order[s];
+      slot_of[k] = s;
       const int i = mine[k];
-      fill(s, atag[i], atype[i], x[i], v[i], omega ? omega[i] : nullptr, radius[i], rmass[i],
-           lastcoll[i], mask[i], true);
-    } else {
-      const double *b = &recvbuf[(size_t) NPACK * k];
-      fill(s, (tagint) b[0], (int) b[1], b + 2, b + 5, b + 8, b[11], b[12], b[13],
-           static_cast<int>(b[14]), own);
+      if (etag[s] != atag[i]) {
+        etag[s] = atag[i];
+        fresh = true;
+      }
+      const double *xa = x[i], *va = v[i];
+      double *xs = ex + 3 * s, *vs = ev + 3 * s;
+      if ((xa[0] != xs[0]) | (xa[1] != xs[1]) | (xa[2] != xs[2]) | (va[0] != vs[0]) |
+          (va[1] != vs[1]) | (va[2] != vs[2])) {
+        HardSphere::copy3(xa, xs);
+        HardSphere::copy3(va, vs);
+        if (track) changed.push_back(s);
+      }
+      double *ws = ew + 3 * s;
+      if (omega)
+        HardSphere::copy3(omega[i], ws);
+      else
+        ws[0] = ws[1] = ws[2] = 0.0;
+      if ((atype[i] != etype[s]) | (radius[i] != erad[s]) | (rmass[i] != emass[s]) |
+          (mask[i] != emask[s])) {
+        etype[s] = atype[i];
+        erad[s] = radius[i];
+        emass[s] = rmass[i];
+        emask[s] = mask[i];
+        props = true;
+      }
+      elast[s] = lastcoll[i];
+      eown[s] = 1;
     }
-  }
+  } else
+    for (int s = 0; s < n; s++) {
+      const int k = order[s];
+      const bool own = k >= mystart && k < myend;
+      if (own) slot_of[k - mystart] = s;
+      const double *b = &recvbuf[(size_t) NPACK * k];
+      if (etag[s] != (tagint) b[0]) {
+        etag[s] = (tagint) b[0];
+        fresh = true;
+      }
+      etype[s] = (int) b[1];
+      HardSphere::copy3(b + 2, ex + 3 * s);
+      HardSphere::copy3(b + 5, ev + 3 * s);
+      HardSphere::copy3(b + 8, ew + 3 * s);
+      erad[s] = b[11];
+      emass[s] = b[12];
+      elast[s] = b[13];
+      emask[s] = static_cast<int>(b[14]);
+      eown[s] = own ? 1 : 0;
+    }
   if (fresh) engine->invalidate();
+  if (track && !fresh) engine->promise_changes(changed, props);
 
   double lo[3], hi[3];
   bool per[3];
@@ -1054,7 +1082,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
     // drift with collisions; predictions are kept from step to step and started afresh every
     // REFRESH steps (bounding the engine's internal clock) and after every restart file written
     if (update->ntimestep % REFRESH == 0) engine->invalidate();
-    gather();
+    gather(engine_synced);
     // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
     st = engine->step(dtv, gdrift, current_time() - dtv);
     if (st.aborted) {
@@ -1068,6 +1096,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
                  s >= 0 ? engine->x[3 * s + 2] : 0.0, s >= 0 ? engine->events[s] : 0);
     }
     scatter();
+    engine_synced = true;
   }
 
   step_stats[0] = st.collisions;

@@ -143,7 +143,11 @@ class FixNVEHardsphere : public Fix {
   bool uses_ghosts() const;
   void restore_positions();
   bool fill_engine(bool all);
-  void gather();
+  // synced: the engine's arrays hold what the last step handed out (nothing else wrote them
+  // since), so on one rank only the atoms that differ are handed to the engine as changed
+  void gather(bool synced = false);
+  bool engine_synced = false;    // the last engine call was the step of initial_integrate
+  std::vector<int> changed;      // gather(): spheres that differ from the engine's arrays
   void scatter();
   void check_overlaps();
   double current_time() const;

@@ -812,6 +812,7 @@ bool EventEngine::need_fresh(double T, const double *g, double t0) const
   }
   // the step must continue the last one
   if (std::fabs(t0 - (epoch_ + tend_)) > 1e-9 * T + 1e-14 * std::fabs(t0)) return true;
+  if (promised_ && !promised_props_ && !local_) return false;    // the caller compared them
   for (int i = 0; i < n; i++)
     if (radius[i] != rprev_[i] || mass[i] != mprev_[i] || type[i] != tprev_[i] ||
         mask[i] != maskprev_[i])
@@ -1066,7 +1067,8 @@ void EventEngine::rebase(double t, StepStats &st)
       dirty_.push_back(i);
     }
   } else
-    for (int i = 0; i < n; i++) {
+    for (int m = 0, mend = promised_ ? static_cast<int>(promised_list_.size()) : n; m < mend; m++) {
+      const int i = promised_ ? promised_list_[m] : m;
       const double *xi = &x[3 * i], *vi = &v[3 * i], *xo = &xout_[3 * i], *vo = &vout_[3 * i];
       // as handed out (the common case: one test without branches)
       if ((xi[0] == xo[0]) & (xi[1] == xo[1]) & (xi[2] == xo[2]) & (vi[0] == vo[0]) &
@@ -1117,6 +1119,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   for (EventSource *s : sources_) s->begin_step(t0, T);
   if (n == 0) {
     fresh_ = true;
+    promised_ = false;
     return st;
   }
   T_ = T;
@@ -1192,6 +1195,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     clear_scripts();
     wprev_ = w;
   }
+  promised_ = false;
   return st;
 }
 

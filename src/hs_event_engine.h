@@ -266,6 +266,16 @@ class EventEngine {
     keep_epoch_ = !first_;
   }
   double epoch() const { return epoch_; }
+  // For the next step only (not in local mode): the caller promises that, of the spheres'
+  // positions and velocities, only those of the spheres listed may differ from what the last
+  // step handed out, and their radii, masses, types and masks only if props. The engine then
+  // examines those spheres alone instead of comparing every one.
+  void promise_changes(const std::vector<int> &changed, bool props)
+  {
+    promised_ = true;
+    promised_props_ = props;
+    promised_list_ = changed;
+  }
   // Local mode: the sphere set changed (LAMMPS rebuilt its ghosts); sphere k of the new set was
   // sphere old_of_new[k] of the last step (-1: new). Call after filling the new set's arrays and
   // before step(): kept spheres keep their shells and predictions, new ones are linked and
@@ -353,7 +363,9 @@ class EventEngine {
   bool keep_epoch_ = false, first_ = true;
   std::vector<double> wprev_;
   double epoch_ = 0.0, tend_ = 0.0, T_ = 0.0, delta_ = 0.0, rmax_ = 0.0;
-  double inv_window_ = 0.0;    // 1 / (source_horizon T_)
+  double inv_window_ = 0.0;                          // 1 / (source_horizon T_)
+  bool promised_ = false, promised_props_ = true;    // promise_changes() for this step
+  std::vector<int> promised_list_;
   double g_[3] = {0, 0, 0}, gabs_ = 0.0;
   double len_[3] = {0, 0, 0}, boxlo_[3] = {0, 0, 0}, boxhi_[3] = {0, 0, 0};
   int ns_ = 0;    // number of sources

@@ -142,6 +142,32 @@ TEST_F(FixTest, BallisticGravityIsExact)
   EXPECT_NEAR(s[0], t, 1e-12);
 }
 
+// Changes that other commands make to the atoms, during a run (a force on one sphere, through
+// the kicks) and between runs (a new velocity), reach the engine; the fix hands it only the
+// spheres that changed on a step after its own: the sphere pushed follows the constant-force
+// parabola (exact for kick-drift-kick), the free one its straight line.
+TEST_F(FixTest, ChangesFromOutsideReachTheEngine)
+{
+  open_box(100.0);
+  commands({"create_atoms 1 single 0 0 0", "create_atoms 1 single 10 0 0",
+            "set group all diameter 1.0", "set group all mass 1.0", "group one id 1",
+            "velocity all set 1.0 0 5.0", "pair_style hardsphere", "pair_coeff 1 1 0.5 1.0",
+            "fix hs all nve/hardsphere", "fix push one addforce 0 0 -9.81", "timestep 0.0137",
+            "run 200"});
+  auto s = global_state(lmp);
+  const double t = 200 * 0.0137;
+  EXPECT_NEAR(s[2], 5.0 * t - 0.5 * 9.81 * t * t, 1e-10);
+  EXPECT_NEAR(s[5], 5.0 - 9.81 * t, 1e-11);
+  EXPECT_NEAR(s[9], 10.0 + t, 1e-11);
+  EXPECT_NEAR(s[11], 5.0 * t, 1e-11);
+  commands({"velocity all set -2.0 0 0 sum yes", "unfix push", "run 100"});
+  s = global_state(lmp);
+  const double t2 = 100 * 0.0137;
+  EXPECT_NEAR(s[9], 10.0 + t + (1.0 - 2.0) * t2, 1e-10);
+  EXPECT_NEAR(s[11], 5.0 * t + 5.0 * t2, 1e-10);
+  EXPECT_NEAR(s[2], 5.0 * t - 0.5 * 9.81 * t * t + (5.0 - 9.81 * t) * t2, 1e-9);
+}
+
 TEST_F(FixTest, ElasticRoughGasConservesEnergyAndMomentum)
 {
   cubic_gas(6, 0.3, 1.0, -1.0);
