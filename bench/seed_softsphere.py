@@ -69,13 +69,13 @@ def main():
     res = {}
     for np in (1, 2):
         wall, _ = lmp(os.path.join(EX, "in.shake"), f"hs_full_np{np}", np=np, restart=shaken,
-                      coeffs=coeffs, T=T_FULL, tspeed=0.01, traj="full.dump")
+                      coeffs=coeffs, T=T_FULL, tspeed=0.01, traj="full.bin")
         res[f"hs_full_np{np}"] = wall
     # observables over 1 s (thermo every 1e-3 s), MSD from the trajectory
     wall, log = lmp(os.path.join(EX, "in.shake"), "hs_1s", restart=shaken, coeffs=coeffs, T=1.0,
-                    tspeed=0.01, thermo_dt=0.001, traj="hs_1s.dump")
+                    tspeed=0.01, thermo_dt=0.001, traj="hs_1s.bin")
     hs = thermo_rows(log)
-    msd = subprocess.run([HSANALYSE, "msd", "hs_1s.dump", "--plane", "z", "--lags", "all"], cwd=OUT,
+    msd = subprocess.run([HSANALYSE, "msd", "hs_1s.bin", "--plane", "z", "--lags", "all"], cwd=OUT,
                          capture_output=True, text=True, check=True).stdout.splitlines()
     hs_msd1 = float([l for l in msd if not l.startswith("#")][-1].split()[2])
     granular = os.path.join(HERE, "in.seed_granular")
