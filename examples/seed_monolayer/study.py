@@ -626,7 +626,7 @@ def main():
                     help="runs at the same time (default: cores / ranks per run)")
     ap.add_argument("--seed", type=int, default=2012)
     ap.add_argument("--keep-traj", type=int, default=None,
-                    help="1: keep each run's trajectories (about 10 MB per second of shaking); "
+                    help="1: keep each run's trajectories (about 8 MB per second of shaking); "
                     "default 1 for the short default run, 0 with --full")
     ap.add_argument("--tmin-star", type=float, default=0.25,
                     help="shortest lag (s) searched for the alpha2 peak t*")
