@@ -664,7 +664,9 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
     }
   }
   if (best < 0.0) {
-    if (searched)
+    // (a sphere whose next event comes within the window will rarely see its re-check: the
+    // roots are not worth taking then)
+    if (searched || defer < tend)
       clear = tend;
     else
       for (int k = 0; k < ncut; k++) clear = std::min(clear, bound_until(cut[k]));
