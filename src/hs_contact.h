@@ -18,6 +18,12 @@ namespace HardSphere {
 // an overlapping pair that recedes returns -1 (it is left to separate).
 // Uses t = c / (-b + sqrt(b^2 - a c)) with a = dv.dv, b = dx.dv, c = dx.dx - s^2, free of
 // cancellation for grazing and near-contact pairs.
+// The root t = c / (-b + sqrt(b^2 - a c)) itself, for b < 0 < c and b^2 >= a c.
+inline double contact_root(double b, double c, double a)
+{
+  return c / (-b + std::sqrt(b * b - a * c));
+}
+
 // (Inline: the engine calls it for every approaching neighbour of every sphere it predicts.)
 inline double pair_contact_time(const double *dx, const double *dv, double s)
 {
@@ -26,9 +32,8 @@ inline double pair_contact_time(const double *dx, const double *dv, double s)
   const double c = (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]) - s * s;
   if (c <= 0.0) return 0.0;    // overlapping (or touching) and approaching
   const double a = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
-  const double disc = b * b - a * c;
-  if (disc < 0.0) return -1.0;    // miss
-  return c / (-b + std::sqrt(disc));
+  if (b * b - a * c < 0.0) return -1.0;    // miss
+  return contact_root(b, c, a);
 }
 
 }    // namespace HardSphere

@@ -479,7 +479,7 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
     for (int m = 0; m < nc; m++) {
       const Candidate &q = cand[m];
       double tc = q.T;
-      if (q.c > 0.0) tc = q.T + q.c / (-q.b + std::sqrt(q.b * q.b - q.a * q.c));
+      if (q.c > 0.0) tc = q.T + contact_root(q.b, q.c, q.a);
       tc = std::max(tc, t);
       if (tc >= q.lim) continue;
       const Neighbour &e = nbi[q.k];
