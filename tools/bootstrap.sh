@@ -31,7 +31,7 @@ PACKAGES=(build-essential cmake pkg-config libopenmpi-dev openmpi-bin libfftw3-d
 need_packages() {
   local missing=()
   for p in "${PACKAGES[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep "install ok installed" >/dev/null || missing+=("$p")
   done
   echo "${missing[@]:-}"
 }
@@ -63,7 +63,7 @@ fetch_source() {
   # Debian 13 (trixie) source package. The mirror may answer 404 for the .dsc while the orig
   # tarball arrives: take the tarball and check it against the SHA-256 that apt-cache lists.
   local list=/etc/apt/sources.list.d/hardsphere-trixie-src.sources
-  if ! apt-cache showsrc lammps 2>/dev/null | grep -q "^Version: $DEB_VERSION"; then
+  if ! apt-cache showsrc lammps 2>/dev/null | grep "^Version: $DEB_VERSION" >/dev/null; then
     [ "$(id -u)" = 0 ] || { log "need root to add the trixie deb-src entry"; exit 1; }
     log "adding deb-src entry for trixie ($list)"
     cat > "$list" <<SRC
@@ -118,7 +118,9 @@ cmake -S "$SRC/cmake" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
 log "building LAMMPS with $JOBS jobs (about 6 minutes on 2 cores)"
 cmake --build "$BUILD" -j "$JOBS" >&2
 cmake --install "$BUILD" >&2
-"$PREFIX/bin/lmp" -h | grep -q "PLUGIN" || { log "installed lmp lacks PLUGIN"; exit 1; }
+# (grep without -q reads all of its input: with -q it may stop early, lmp then dies of SIGPIPE
+# and pipefail fails the check although PLUGIN is there)
+"$PREFIX/bin/lmp" -h | grep "PLUGIN" >/dev/null || { log "installed lmp lacks PLUGIN"; exit 1; }
 rm -rf "$BUILD" "$DL"
 touch "$STAMP"
 log "LAMMPS $LAMMPS_VERSION installed in $PREFIX"
