@@ -1181,15 +1181,18 @@ StepStats EventEngine::step(double T, const double *g, double t0)
 
   // hand the spheres back at the end of the step (their own states stay where they are), in
   // the periodic images the caller keeps them in
+  // (and noted as handed out, for the next step's comparison)
+  xout_.resize(3 * static_cast<size_t>(n));
+  vout_.resize(3 * static_cast<size_t>(n));
   for (int i = 0; i < n; i++) {
-    double *xi = &x[3 * i];
-    state_at(i, tend, xi, &v[3 * i]);
+    double *xi = &x[3 * i], *vi = &v[3 * i];
+    state_at(i, tend, xi, vi);
     const int *k = &shift_[3 * i];
     if (k[0] | k[1] | k[2])
       for (int d = 0; d < 3; d++) xi[d] += k[d] * len_[d];
+    copy3(xi, &xout_[3 * i]);
+    copy3(vi, &vout_[3 * i]);
   }
-  xout_ = x;
-  vout_ = v;
   tend_ = tend;
   if (local_) {
     clear_scripts();
