@@ -28,6 +28,7 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -318,6 +319,32 @@ void FixNVEHardsphere::setup(int /*vflag*/)
    gather the group's spheres on every rank, in atom ID order
 ------------------------------------------------------------------------- */
 
+// Sphere s takes atom i's position and velocity where they differ from its own (true then), and
+// its properties (true when one differed).
+static inline bool take_motion(const double *xa, const double *va, double *xs, double *vs)
+{
+  if ((xa[0] != xs[0]) | (xa[1] != xs[1]) | (xa[2] != xs[2]) | (va[0] != vs[0]) | (va[1] != vs[1]) |
+      (va[2] != vs[2])) {
+    HardSphere::copy3(xa, xs);
+    HardSphere::copy3(va, vs);
+    return true;
+  }
+  return false;
+}
+
+static inline bool take_props(int type, double radius, double mass, int mask, int &etype,
+                              double &eradius, double &emass, int &emask)
+{
+  if ((type != etype) | (radius != eradius) | (mass != emass) | (mask != emask)) {
+    etype = type;
+    eradius = radius;
+    emass = mass;
+    emask = mask;
+    return true;
+  }
+  return false;
+}
+
 // The engine's spheres in atom-ID order: on one rank straight from the atom arrays, on several
 // from every rank's packed atoms.
 void FixNVEHardsphere::gather(bool synced)
@@ -328,6 +355,7 @@ void FixNVEHardsphere::gather(bool synced)
   tagint *atag = atom->tag;
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double *radius = atom->radius, *rmass = atom->rmass;
+  if (synced && comm->nprocs == 1 && gather_same_atoms()) return;
   mine.clear();
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit) mine.push_back(i);
@@ -414,30 +442,20 @@ void FixNVEHardsphere::gather(bool synced)
         etag[s] = atag[i];
         fresh = true;
       }
-      const double *xa = x[i], *va = v[i];
-      double *xs = ex + 3 * s, *vs = ev + 3 * s;
-      if ((xa[0] != xs[0]) | (xa[1] != xs[1]) | (xa[2] != xs[2]) | (va[0] != vs[0]) |
-          (va[1] != vs[1]) | (va[2] != vs[2])) {
-        HardSphere::copy3(xa, xs);
-        HardSphere::copy3(va, vs);
-        if (track) changed.push_back(s);
-      }
+      if (take_motion(x[i], v[i], ex + 3 * s, ev + 3 * s) && track) changed.push_back(s);
       double *ws = ew + 3 * s;
       if (omega)
         HardSphere::copy3(omega[i], ws);
       else
         ws[0] = ws[1] = ws[2] = 0.0;
-      if ((atype[i] != etype[s]) | (radius[i] != erad[s]) | (rmass[i] != emass[s]) |
-          (mask[i] != emask[s])) {
-        etype[s] = atype[i];
-        erad[s] = radius[i];
-        emass[s] = rmass[i];
-        emask[s] = mask[i];
+      if (take_props(atype[i], radius[i], rmass[i], mask[i], etype[s], erad[s], emass[s], emask[s]))
         props = true;
-      }
       elast[s] = lastcoll[i];
       eown[s] = 1;
     }
+    atom_of_slot.resize(n);
+    for (int s = 0; s < n; s++) atom_of_slot[s] = mine[order[s]];
+    gathered_nlocal = nlocal;
   } else
     for (int s = 0; s < n; s++) {
       const int k = order[s];
@@ -460,7 +478,11 @@ void FixNVEHardsphere::gather(bool synced)
     }
   if (fresh) engine->invalidate();
   if (track && !fresh) engine->promise_changes(changed, props);
+  engine_box();
+}
 
+void FixNVEHardsphere::engine_box()
+{
   double lo[3], hi[3];
   bool per[3];
   for (int d = 0; d < 3; d++) {
@@ -470,6 +492,37 @@ void FixNVEHardsphere::gather(bool synced)
   }
   if (domain->dimension == 2) per[2] = false;
   engine->set_box(lo, hi, per);
+}
+
+// One rank, on a step after the engine's own step with no reneighboring in between (the atoms
+// kept their places in LAMMPS's arrays and their IDs; the group is not dynamic): only what
+// differs from the engine's copy is handed over (the same as gather() would do, without
+// finding the atoms again). False when that cannot be assumed: gather() does it all.
+bool FixNVEHardsphere::gather_same_atoms()
+{
+  const int n = static_cast<int>(atom_of_slot.size());
+  if (neighbor->ago <= 0 || group->dynamic[igroup] || atom->nlocal != gathered_nlocal ||
+      engine->n != n)
+    return false;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const int *mask = atom->mask, *atype = atom->type;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  int *etype = engine->type.data(), *emask = engine->mask.data();
+  double *ex = engine->x.data(), *ev = engine->v.data(), *ew = engine->w.data();
+  double *erad = engine->radius.data(), *emass = engine->mass.data();
+  const int *aos = atom_of_slot.data();
+  bool props = false;
+  changed.clear();
+  for (int s = 0; s < n; s++) {
+    const int i = aos[s];
+    if (take_motion(x[i], v[i], ex + 3 * s, ev + 3 * s)) changed.push_back(s);
+    if (omega) HardSphere::copy3(omega[i], ew + 3 * s);
+    if (take_props(atype[i], radius[i], rmass[i], mask[i], etype[s], erad[s], emass[s], emask[s]))
+      props = true;
+  }
+  engine->promise_changes(changed, props);
+  engine_box();
+  return true;
 }
 
 void FixNVEHardsphere::scatter()

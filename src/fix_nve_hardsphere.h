@@ -146,8 +146,12 @@ class FixNVEHardsphere : public Fix {
   // synced: the engine's arrays hold what the last step handed out (nothing else wrote them
   // since), so on one rank only the atoms that differ are handed to the engine as changed
   void gather(bool synced = false);
-  bool engine_synced = false;    // the last engine call was the step of initial_integrate
-  std::vector<int> changed;      // gather(): spheres that differ from the engine's arrays
+  bool gather_same_atoms();
+  void engine_box();                // the box and its periodicity to the engine
+  bool engine_synced = false;       // the last engine call was the step of initial_integrate
+  std::vector<int> changed;         // gather(): spheres that differ from the engine's arrays
+  std::vector<int> atom_of_slot;    // one rank: the local index of each engine sphere
+  int gathered_nlocal = -1;         // nlocal at the last one-rank gather
   void scatter();
   void check_overlaps();
   double current_time() const;

@@ -168,6 +168,24 @@ TEST_F(FixTest, ChangesFromOutsideReachTheEngine)
   EXPECT_NEAR(s[2], 5.0 * t - 0.5 * 9.81 * t * t + (5.0 - 9.81 * t) * t2, 1e-9);
 }
 
+// A fix that moves atoms before this one each step, with no reneighboring in between (the
+// one-rank hand-over then only compares each atom with the engine's copy): fix recenter puts
+// the centre of mass back before every drift, so each sphere ends one drift from its start.
+TEST_F(FixTest, MovesFromOutsideBetweenReneighboringsReachTheEngine)
+{
+  open_box(100.0);
+  commands({"create_atoms 1 single 0 0 0", "create_atoms 1 single 10 0 0",
+            "set group all diameter 1.0", "set group all mass 1.0", "velocity all set 1.0 0.5 0",
+            "pair_style hardsphere", "pair_coeff 1 1 0.5 1.0",
+            "neigh_modify every 1000 delay 1000 check no", "fix center all recenter INIT INIT INIT",
+            "fix hs all nve/hardsphere", "timestep 0.01", "run 200"});
+  const auto s = global_state(lmp);
+  EXPECT_NEAR(s[0], 0.01, 1e-12);
+  EXPECT_NEAR(s[1], 0.005, 1e-12);
+  EXPECT_NEAR(s[9], 10.01, 1e-12);
+  EXPECT_NEAR(s[3], 1.0, 1e-14);
+}
+
 TEST_F(FixTest, ElasticRoughGasConservesEnergyAndMomentum)
 {
   cubic_gas(6, 0.3, 1.0, -1.0);
