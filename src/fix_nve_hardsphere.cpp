@@ -57,6 +57,36 @@ static const char cite_hardsphere[] =
     " title = {Direct large-scale N-body simulations of planetesimal dynamics},\n"
     " journal = {Icarus}, year = 2000, volume = 143, pages = {45--59}\n}\n\n";
 
+// Fix styles that change no atom's position, velocity or properties between two steps (they
+// read atoms, store values, write output, stop the run, or are this package's walls, which
+// move no atom). With only these besides fix nve/hardsphere, and no forces, the one-rank
+// hand-over skips comparing the atoms with the engine's copy.
+static const char *const READ_ONLY_FIXES[] = {"wall/hardsphere",
+                                              "msd/origins",
+                                              "strings",
+                                              "ave/time",
+                                              "ave/atom",
+                                              "ave/histo",
+                                              "ave/histo/weight",
+                                              "ave/chunk",
+                                              "ave/correlate",
+                                              "ave/correlate/long",
+                                              "print",
+                                              "halt",
+                                              "vector",
+                                              "store/state",
+                                              "STORE/ATOM",
+                                              "STORE/GLOBAL",
+                                              "STORE/LOCAL",
+                                              "DUMMY"};
+
+static bool read_only_fix(const char *style)
+{
+  for (const char *name : READ_ONLY_FIXES)
+    if (strcmp(style, name) == 0) return true;
+  return false;
+}
+
 /* ---------------------------------------------------------------------- */
 
 FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
@@ -313,6 +343,12 @@ void FixNVEHardsphere::setup(int /*vflag*/)
   forces_zero = force->pair && utils::strmatch(force->pair_style, "^hardsphere$") && !force->bond &&
       !force->angle && !force->dihedral && !force->improper && !force->kspace &&
       modify->n_pre_force == 0 && modify->n_pre_reverse == 0 && modify->n_post_force_any == 0;
+  // no kicks, and every other fix one that only reads atoms (or walls, which move no atom):
+  // between two steps without reneighboring nothing but this fix changes an atom, and the
+  // hand-over need not compare them (one rank; see gather_same_atoms())
+  outside_still = forces_zero && drift_mode != LINEAR;
+  for (const auto &f : modify->get_fix_list())
+    if (f != this && !read_only_fix(f->style)) outside_still = false;
 }
 
 /* ----------------------------------------------------------------------
@@ -513,7 +549,7 @@ bool FixNVEHardsphere::gather_same_atoms()
   const int *aos = atom_of_slot.data();
   bool props = false;
   changed.clear();
-  for (int s = 0; s < n; s++) {
+  for (int s = 0; s < n && !outside_still; s++) {
     const int i = aos[s];
     if (take_motion(x[i], v[i], ex + 3 * s, ev + 3 * s)) changed.push_back(s);
     if (omega) HardSphere::copy3(omega[i], ew + 3 * s);
