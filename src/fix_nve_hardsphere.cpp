@@ -583,14 +583,30 @@ void FixNVEHardsphere::scatter()
   }
   const double *ex = engine->x.data(), *ev = engine->v.data(), *ew = engine->w.data();
   const double *elast = engine->last_collision.data();
+  const bool sp = spin;
+  double *lc = lastcoll;
+  const int n = engine->n;
+  if (comm->nprocs == 1 && static_cast<int>(atom_of_slot.size()) == n &&
+      gathered_nlocal == nlocal) {
+    // one rank: straight to the atom of each sphere (gather() noted them)
+    const int *aos = atom_of_slot.data();
+    for (int s = 0; s < n; s++) {
+      const int i = aos[s];
+      HardSphere::copy3(ex + 3 * s, x[i]);
+      HardSphere::copy3(ev + 3 * s, v[i]);
+      if (sp) HardSphere::copy3(ew + 3 * s, omega[i]);
+      lc[i] = elast[s];
+    }
+    return;
+  }
   int m = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const int s = slot_of[m++];
     HardSphere::copy3(ex + 3 * s, x[i]);
     HardSphere::copy3(ev + 3 * s, v[i]);
-    if (spin) HardSphere::copy3(ew + 3 * s, omega[i]);
-    lastcoll[i] = elast[s];
+    if (sp) HardSphere::copy3(ew + 3 * s, omega[i]);
+    lc[i] = elast[s];
   }
 }
 
