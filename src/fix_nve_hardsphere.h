@@ -111,7 +111,7 @@ class FixNVEHardsphere : public Fix {
   std::vector<int> atom_eng;                // local atom index -> engine index (-1 none)
   std::vector<tagint> owned_tags;           // sorted
   bool forces_zero = false;                 // no style adds forces: no kicks
-  bool outside_still = false;               // no other fix moves atoms between steps (see init())
+  bool outside_still = false;               // no other fix moves atoms between steps (see setup())
   std::vector<double> xs0;                  // positions at the start of the step
   std::vector<tagint> engine_sig;           // the engine's spheres at the last step
   std::vector<std::vector<double>> auth;    // per ghost atom: its owner's history (packed)
