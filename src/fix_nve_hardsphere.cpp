@@ -549,13 +549,14 @@ bool FixNVEHardsphere::gather_same_atoms()
   const int *aos = atom_of_slot.data();
   bool props = false;
   changed.clear();
-  for (int s = 0; s < n && !outside_still; s++) {
-    const int i = aos[s];
-    if (take_motion(x[i], v[i], ex + 3 * s, ev + 3 * s)) changed.push_back(s);
-    if (omega) HardSphere::copy3(omega[i], ew + 3 * s);
-    if (take_props(atype[i], radius[i], rmass[i], mask[i], etype[s], erad[s], emass[s], emask[s]))
-      props = true;
-  }
+  if (!outside_still)    // (else nothing but this fix has touched an atom since its last step)
+    for (int s = 0; s < n; s++) {
+      const int i = aos[s];
+      if (take_motion(x[i], v[i], ex + 3 * s, ev + 3 * s)) changed.push_back(s);
+      if (omega) HardSphere::copy3(omega[i], ew + 3 * s);
+      if (take_props(atype[i], radius[i], rmass[i], mask[i], etype[s], erad[s], emass[s], emask[s]))
+        props = true;
+    }
   engine->promise_changes(changed, props);
   engine_box();
   return true;
