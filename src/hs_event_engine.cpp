@@ -108,6 +108,18 @@ double EventEngine::mean_neighbours() const
   return sum / n;
 }
 
+bool EventEngine::neighbour_lists_consistent() const
+{
+  for (size_t i = 0; i < nb_.size() && i < static_cast<size_t>(n); i++)
+    for (const Neighbour &e : nb_[i]) {
+      if (e.j < 0 || e.j >= n || e.back < 0 || e.back >= static_cast<int>(nb_[e.j].size()))
+        return false;
+      const Neighbour &m = nb_[e.j][e.back];
+      if (m.j != static_cast<int>(i) || m.img != negate_image(e.img)) return false;
+    }
+  return true;
+}
+
 double EventEngine::memory_bytes() const
 {
   double b = static_cast<double>(sp_.capacity() * sizeof(Sphere));
@@ -192,8 +204,9 @@ void EventEngine::link(int i)
     if (local_)    // the grid's own periodic images plus those of the ghost copies
       for (int q = 0; q < 3; q++) kk[q] += image[3 * j + q] - image[3 * i + q];
     const int mk[3] = {-kk[0], -kk[1], -kk[2]};
-    nb_[i].push_back({j, pack_image(kk)});
-    nb_[j].push_back({i, pack_image(mk)});
+    const int pi = static_cast<int>(nb_[i].size()), pj = static_cast<int>(nb_[j].size());
+    nb_[i].push_back({j, pj, pack_image(kk)});
+    nb_[j].push_back({i, pi, pack_image(mk)});
   });
 }
 
@@ -205,15 +218,16 @@ void EventEngine::link(int i)
 // centre is where the sphere is.
 void EventEngine::rebuild(int i, double t, StepStats &st)
 {
+  // i leaves its neighbours' lists: each mirror entry is replaced by its list's last one (whose
+  // own mirror then learns where it went)
   for (const Neighbour &e : nb_[i]) {
     std::vector<Neighbour> &l = nb_[e.j];
-    const int64_t back = negate_image(e.img);
-    for (size_t k = 0; k < l.size(); k++)
-      if (l[k].j == i && l[k].img == back) {
-        l[k] = l.back();
-        l.pop_back();
-        break;
-      }
+    const int p = e.back, last = static_cast<int>(l.size()) - 1;
+    if (p != last) {
+      l[p] = l[last];
+      nb_[l[p].j][l[p].back].back = p;
+    }
+    l.pop_back();
   }
   nb_[i].clear();
   double vl[3];
@@ -991,8 +1005,19 @@ void EventEngine::remap(const std::vector<int> &old_of_new)
         todo[k] = 2;
     }
     for (const Neighbour &e : nb_[o])
-      if (new_of_old[e.j] >= 0) nb2[k].push_back({new_of_old[e.j], e.img});
+      if (new_of_old[e.j] >= 0) nb2[k].push_back({new_of_old[e.j], -1, e.img});
   }
+  // the mirror entries' places in the kept lists
+  for (int k = 0; k < nn; k++)
+    for (Neighbour &e : nb2[k]) {
+      const std::vector<Neighbour> &l = nb2[e.j];
+      const int64_t back = negate_image(e.img);
+      for (size_t q = 0; q < l.size(); q++)
+        if (l[q].j == k && l[q].img == back) {
+          e.back = static_cast<int>(q);
+          break;
+        }
+    }
   sp_.swap(sp2);
   c_.swap(c2);
   pt_.swap(pt2);

@@ -310,6 +310,8 @@ class EventEngine {
   int nsources() const { return static_cast<int>(sources_.size()); }
   // mean number of neighbours per sphere in the shells (diagnostics)
   double mean_neighbours() const;
+  // every neighbour entry's mirror is where the entry says (for tests)
+  bool neighbour_lists_consistent() const;
   // bytes held by the engine (sphere arrays, neighbour lists, grid, queue)
   double memory_bytes() const;
 
@@ -317,6 +319,7 @@ class EventEngine {
   enum { PAIR = -1, SHELL = -2, NONE = -3, SCRIPT = -4 };
   struct Neighbour {
     int j;
+    int back;       // where the mirror entry (the owner, seen from j) lies in j's list
     int64_t img;    // packed image vector of j relative to the owner of the list
   };
   // image vectors (periodic box lengths, at most 2^20 in magnitude) packed in 21 bits each

@@ -525,6 +525,25 @@ TEST(Engine, ShellMarginDoesNotChangeTheDynamics)
 // periodic box (neighbours across the boundaries, odd and even neighbour counts, touching
 // pairs), with and without gravity, atom IDs in reverse order (both canonical orders of a
 // pair), the same collisions and states to the last bit.
+// Each neighbour entry knows where its mirror lies in the other sphere's list (shell rebuilds
+// remove a sphere from its neighbours' lists through it). A small periodic box with a wide
+// margin, where a sphere meets some neighbours through two images, after every step.
+TEST(Engine, NeighbourListsStayMirrored)
+{
+  EventEngine e;
+  make_gas(e, 4, 0.35, 5, false);
+  EngineParams p;
+  p.shell = 1.5;
+  e.set_params(p);
+  int64_t rebuilds = 0;
+  for (int s = 0; s < 200; s++) {
+    rebuilds += e.step(0.05, nullptr, 0.05 * s).expansions;
+    ASSERT_TRUE(e.neighbour_lists_consistent()) << "step " << s;
+  }
+  EXPECT_GT(rebuilds, 300);
+  EXPECT_GT(e.mean_neighbours(), 20.0);
+}
+
 TEST(Engine, PairsInLanesMatchTheScalarLoopToTheLastBit)
 {
   for (int grav = 0; grav < 2; grav++) {
