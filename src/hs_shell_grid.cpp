@@ -19,7 +19,7 @@ void ShellGrid::build(const double *lo, const double *hi, const bool *periodic, 
   cell_min_ = cell;
   const long total = layout(n);
   cap_ = 8;
-  entries_.assign(static_cast<size_t>(total) * cap_, Entry{{0.0, 0.0, 0.0}, -1});
+  entries_.assign(static_cast<size_t>(total) * cap_, empty_entry());
   cnt_.assign(total, 0);
   cell_.assign(n, -1);
   slot_.assign(n, -1);
@@ -98,7 +98,7 @@ void ShellGrid::regrid(const double *c)
   }
   cap_ = 8;
   while (cap_ < fullest) cap_ *= 2;
-  entries_.assign(static_cast<size_t>(total) * cap_, Entry{{0.0, 0.0, 0.0}, -1});
+  entries_.assign(static_cast<size_t>(total) * cap_, empty_entry());
   std::fill(cnt_.begin(), cnt_.end(), 0);
   for (size_t p = 0; p < pts.size(); p++) {
     const int k = cnt_[where[p]]++;
@@ -120,6 +120,7 @@ void ShellGrid::remove(int i)
     en[k] = en[last];
     slot_[en[k].j] = k;
   }
+  en[last] = empty_entry();
   cell_[i] = slot_[i] = -1;
 }
 
@@ -136,7 +137,7 @@ void ShellGrid::insert(int i, const double *c)
   if (cnt_[cell] == cap_) {
     // a full cell: every block grows (rare; blocks stay contiguous for the queries)
     const int ncap = 2 * cap_;
-    std::vector<Entry> grown(cnt_.size() * ncap, Entry{{0.0, 0.0, 0.0}, -1});
+    std::vector<Entry> grown(cnt_.size() * ncap, empty_entry());
     for (size_t q = 0; q < cnt_.size(); q++)
       for (int k = 0; k < cnt_[q]; k++) grown[q * ncap + k] = entries_[q * cap_ + k];
     entries_.swap(grown);
@@ -236,7 +237,7 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
     for (int z = 0; z < span[2]; z++)
       for (int y = 0; y < span[1]; y++) {
         const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0];
-        for (int xx = 0; xx < span[0]; xx++) most += cnt_[row + wc[0][xx]];
+        for (int xx = 0; xx < span[0]; xx++) most += cnt_[row + wc[0][xx]] + SCAN;
       }
   }
   if (hits_.size() < most) hits_.resize(most);
@@ -258,7 +259,20 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
         const int cell = row + wc[0][xx];
         const Entry *en = entries + static_cast<size_t>(cell) * cap;
         const int m = cnt[cell];
-        for (int q = 0; q < m; q++) {
+        // the first SCAN slots without a branch (a hit is written at every slot and kept
+        // when it is one); the rest, in the rare fuller cells, one by one
+        for (int q = 0; q < SCAN; q++) {
+          const double dx = en[q].c[0] + ox, dy = en[q].c[1] + oy, dz = en[q].c[2] + oz;
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          Hit &h = out[nhit];
+          h.d2 = d2;
+          h.j = en[q].j;
+          h.s[0] = sx;
+          h.s[1] = sy;
+          h.s[2] = sz;
+          nhit += d2 < r2;
+        }
+        for (int q = SCAN; q < m; q++) {
           const double dx = en[q].c[0] + ox, dy = en[q].c[1] + oy, dz = en[q].c[2] + oz;
           const double d2 = dx * dx + dy * dy + dz * dz;
           if (d2 >= r2) continue;

@@ -49,10 +49,15 @@ class ShellGrid {
   double lo_[3] = {0, 0, 0}, len_[3] = {0, 0, 0}, width_[3] = {1, 1, 1};
   bool periodic_[3] = {false, false, false};
   // per cell a block of cap_ entries (wrapped position and point index), cnt_ of them used
+  // (the others empty: far away)
   struct Entry {
     double c[3];
     int j;
   };
+  static constexpr int SCAN = 4;    // slots of each cell a query scans without a branch
+  // an empty slot: a point so far away that no query finds it (its squared distance stays
+  // finite), so that the first SCAN slots of every cell are scanned without a branch
+  static Entry empty_entry() { return {{1e150, 1e150, 1e150}, -1}; }
   int cap_ = 8;
   double cell_min_ = 0.0;    // the smallest cell width asked for
   double reach3_ = 0.0;      // queries up to this radius need only a cell and its neighbours
