@@ -386,12 +386,12 @@ static inline bool take_props(int type, double radius, double mass, int mask, in
 void FixNVEHardsphere::gather(bool synced)
 {
   engine_synced = false;
+  if (synced && comm->nprocs == 1 && gather_same_atoms()) return;
   const int nlocal = atom->nlocal;
   int *mask = atom->mask;
   tagint *atag = atom->tag;
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double *radius = atom->radius, *rmass = atom->rmass;
-  if (synced && comm->nprocs == 1 && gather_same_atoms()) return;
   mine.clear();
   for (int i = 0; i < nlocal; i++)
     if (mask[i] & groupbit) mine.push_back(i);
@@ -586,29 +586,23 @@ void FixNVEHardsphere::scatter()
   const double *elast = engine->last_collision.data();
   const bool sp = spin;
   double *lc = lastcoll;
+  auto hand_back = [&](int i, int s) {
+    HardSphere::copy3(ex + 3 * s, x[i]);
+    HardSphere::copy3(ev + 3 * s, v[i]);
+    if (sp) HardSphere::copy3(ew + 3 * s, omega[i]);
+    lc[i] = elast[s];
+  };
   const int n = engine->n;
   if (comm->nprocs == 1 && static_cast<int>(atom_of_slot.size()) == n &&
       gathered_nlocal == nlocal) {
     // one rank: straight to the atom of each sphere (gather() noted them)
     const int *aos = atom_of_slot.data();
-    for (int s = 0; s < n; s++) {
-      const int i = aos[s];
-      HardSphere::copy3(ex + 3 * s, x[i]);
-      HardSphere::copy3(ev + 3 * s, v[i]);
-      if (sp) HardSphere::copy3(ew + 3 * s, omega[i]);
-      lc[i] = elast[s];
-    }
+    for (int s = 0; s < n; s++) hand_back(aos[s], s);
     return;
   }
   int m = 0;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const int s = slot_of[m++];
-    HardSphere::copy3(ex + 3 * s, x[i]);
-    HardSphere::copy3(ev + 3 * s, v[i]);
-    if (sp) HardSphere::copy3(ew + 3 * s, omega[i]);
-    lc[i] = elast[s];
-  }
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) hand_back(i, slot_of[m++]);
 }
 
 /* ----------------------------------------------------------------------

@@ -259,9 +259,10 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
         const int cell = row + wc[0][xx];
         const Entry *en = entries + static_cast<size_t>(cell) * cap;
         const int m = cnt[cell];
-        // the first SCAN slots without a branch (a hit is written at every slot and kept
-        // when it is one); the rest, in the rare fuller cells, one by one
-        for (int q = 0; q < SCAN; q++) {
+        // at least the first SCAN slots (empty ones hold a point far away), without a branch:
+        // a hit is written at every slot and kept when it is one
+        const int qend = m > SCAN ? m : SCAN;
+        for (int q = 0; q < qend; q++) {
           const double dx = en[q].c[0] + ox, dy = en[q].c[1] + oy, dz = en[q].c[2] + oz;
           const double d2 = dx * dx + dy * dy + dz * dz;
           Hit &h = out[nhit];
@@ -271,17 +272,6 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
           h.s[1] = sy;
           h.s[2] = sz;
           nhit += d2 < r2;
-        }
-        for (int q = SCAN; q < m; q++) {
-          const double dx = en[q].c[0] + ox, dy = en[q].c[1] + oy, dz = en[q].c[2] + oz;
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          if (d2 >= r2) continue;
-          Hit &h = out[nhit++];
-          h.d2 = d2;
-          h.j = en[q].j;
-          h.s[0] = sx;
-          h.s[1] = sy;
-          h.s[2] = sz;
         }
       }
     }

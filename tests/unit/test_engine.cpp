@@ -520,11 +520,6 @@ TEST(Engine, ShellMarginDoesNotChangeTheDynamics)
   }
 }
 
-// The pair predictions taken two neighbours at a time in SIMD lanes (EngineParams::lanes, the
-// default) must give exactly the scalar loop's contact times: a dense bidisperse rough gas in a
-// periodic box (neighbours across the boundaries, odd and even neighbour counts, touching
-// pairs), with and without gravity, atom IDs in reverse order (both canonical orders of a
-// pair), the same collisions and states to the last bit.
 // Each neighbour entry knows where its mirror lies in the other sphere's list (shell rebuilds
 // remove a sphere from its neighbours' lists through it). A small periodic box with a wide
 // margin, where a sphere meets some neighbours through two images, after every step.
@@ -544,6 +539,11 @@ TEST(Engine, NeighbourListsStayMirrored)
   EXPECT_GT(e.mean_neighbours(), 20.0);
 }
 
+// The pair predictions taken two neighbours at a time in SIMD lanes (EngineParams::lanes, the
+// default) must give exactly the scalar loop's contact times: a dense bidisperse rough gas in a
+// periodic box (neighbours across the boundaries, odd and even neighbour counts, touching
+// pairs), with and without gravity, atom IDs in reverse order (both canonical orders of a
+// pair), the same collisions and states to the last bit.
 TEST(Engine, PairsInLanesMatchTheScalarLoopToTheLastBit)
 {
   for (int grav = 0; grav < 2; grav++) {
