@@ -331,7 +331,10 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
 {
 #ifdef HS_LANES
   if (params_.lanes && !scripted(i)) {
-    predict_pairs_lanes(i, t, skip, skip_img);
+    if (gabs_ != 0.0)
+      predict_pairs_lanes<true>(i, t, skip, skip_img);
+    else
+      predict_pairs_lanes<false>(i, t, skip, skip_img);
     return;
   }
 #endif
@@ -379,7 +382,9 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
 // (the later one by a step of zero, which changes no bit) and every operation is the scalar
 // loop's in its order (the pair taken from i to j, whose relative position is exactly the
 // negated canonical one when j comes first), so the contact times are the same to the last
-// bit (tested).
+// bit (tested). Without gravity the gravity terms are left out (adding their zeros would
+// change no bit).
+template <bool GRAVITY>
 void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_img)
 {
   double best = 1e300;
@@ -425,20 +430,29 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       // both at the later anchor T: x + v h + g h^2 / 2 (h = 0 for the later one)
       const __m128d T = _mm_max_pd(tj, ti);
       const __m128d hi = _mm_sub_pd(T, ti), hj = _mm_sub_pd(T, tj);
-      const __m128d hhi = _mm_mul_pd(_mm_mul_pd(half, hi), hi);
-      const __m128d hhj = _mm_mul_pd(_mm_mul_pd(half, hj), hj);
-      const __m128d pi0 = _mm_add_pd(_mm_add_pd(xi0, _mm_mul_pd(vi0, hi)), _mm_mul_pd(gx, hhi));
-      const __m128d pi1 = _mm_add_pd(_mm_add_pd(xi1, _mm_mul_pd(vi1, hi)), _mm_mul_pd(gy, hhi));
-      const __m128d pi2 = _mm_add_pd(_mm_add_pd(xi2, _mm_mul_pd(vi2, hi)), _mm_mul_pd(gz, hhi));
-      const __m128d ui0 = _mm_add_pd(vi0, _mm_mul_pd(gx, hi));
-      const __m128d ui1 = _mm_add_pd(vi1, _mm_mul_pd(gy, hi));
-      const __m128d ui2 = _mm_add_pd(vi2, _mm_mul_pd(gz, hi));
-      xj0 = _mm_add_pd(_mm_add_pd(xj0, _mm_mul_pd(vj0, hj)), _mm_mul_pd(gx, hhj));
-      xj1 = _mm_add_pd(_mm_add_pd(xj1, _mm_mul_pd(vj1, hj)), _mm_mul_pd(gy, hhj));
-      xj2 = _mm_add_pd(_mm_add_pd(xj2, _mm_mul_pd(vj2, hj)), _mm_mul_pd(gz, hhj));
-      vj0 = _mm_add_pd(vj0, _mm_mul_pd(gx, hj));
-      vj1 = _mm_add_pd(vj1, _mm_mul_pd(gy, hj));
-      vj2 = _mm_add_pd(vj2, _mm_mul_pd(gz, hj));
+      __m128d pi0 = _mm_add_pd(xi0, _mm_mul_pd(vi0, hi));
+      __m128d pi1 = _mm_add_pd(xi1, _mm_mul_pd(vi1, hi));
+      __m128d pi2 = _mm_add_pd(xi2, _mm_mul_pd(vi2, hi));
+      __m128d ui0 = vi0, ui1 = vi1, ui2 = vi2;
+      xj0 = _mm_add_pd(xj0, _mm_mul_pd(vj0, hj));
+      xj1 = _mm_add_pd(xj1, _mm_mul_pd(vj1, hj));
+      xj2 = _mm_add_pd(xj2, _mm_mul_pd(vj2, hj));
+      if (GRAVITY) {
+        const __m128d hhi = _mm_mul_pd(_mm_mul_pd(half, hi), hi);
+        const __m128d hhj = _mm_mul_pd(_mm_mul_pd(half, hj), hj);
+        pi0 = _mm_add_pd(pi0, _mm_mul_pd(gx, hhi));
+        pi1 = _mm_add_pd(pi1, _mm_mul_pd(gy, hhi));
+        pi2 = _mm_add_pd(pi2, _mm_mul_pd(gz, hhi));
+        ui0 = _mm_add_pd(vi0, _mm_mul_pd(gx, hi));
+        ui1 = _mm_add_pd(vi1, _mm_mul_pd(gy, hi));
+        ui2 = _mm_add_pd(vi2, _mm_mul_pd(gz, hi));
+        xj0 = _mm_add_pd(xj0, _mm_mul_pd(gx, hhj));
+        xj1 = _mm_add_pd(xj1, _mm_mul_pd(gy, hhj));
+        xj2 = _mm_add_pd(xj2, _mm_mul_pd(gz, hhj));
+        vj0 = _mm_add_pd(vj0, _mm_mul_pd(gx, hj));
+        vj1 = _mm_add_pd(vj1, _mm_mul_pd(gy, hj));
+        vj2 = _mm_add_pd(vj2, _mm_mul_pd(gz, hj));
+      }
       // dx = (x_j - x_i) + off and dv = v_j - v_i: the negation of the canonical pair's (first
       // sphere a, dx = (x_b - x_a) + off_ab) when j comes first, exactly, and so the same
       // contact time

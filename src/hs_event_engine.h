@@ -373,8 +373,8 @@ class EventEngine {
   double len_[3] = {0, 0, 0}, boxlo_[3] = {0, 0, 0}, boxhi_[3] = {0, 0, 0};
   int ns_ = 0;    // number of sources
   ShellGrid grid_;
-  struct Sphere {
-    double x[3], v[3];    // lab position and velocity at local time t
+  struct alignas(64) Sphere {    // one cache line each
+    double x[3], v[3];           // lab position and velocity at local time t
     double t;
     double texit;    // shell exit
   };
@@ -448,7 +448,7 @@ class EventEngine {
   void build_grid();
   void offset(int64_t img, double *off) const;
   void predict_pairs(int i, double t, int skip, int64_t skip_img);
-  void predict_pairs_lanes(int i, double t, int skip, int64_t skip_img);
+  template <bool GRAVITY> void predict_pairs_lanes(int i, double t, int skip, int64_t skip_img);
   struct Candidate {    // predict_pairs_lanes: a neighbour that may meet before the shells' exits
     double T, b, c, a, lim;
     int k;

@@ -6,6 +6,11 @@
 #include "hs_shell_grid.h"
 
 #include <algorithm>
+#include <cfloat>
+#if defined(__SSE2__) && !defined(HS_NO_LANES)
+#include <emmintrin.h>
+#define HS_GRID_SSE 1
+#endif
 
 namespace HardSphere {
 
@@ -17,13 +22,44 @@ void ShellGrid::build(const double *lo, const double *hi, const bool *periodic, 
     len_[d] = std::max(hi[d] - lo[d], 0.0);
   }
   cell_min_ = cell;
-  const long total = layout(n);
-  cap_ = 8;
-  entries_.assign(static_cast<size_t>(total) * cap_, empty_entry());
-  cnt_.assign(total, 0);
+  blocks(layout(n), 8);
   cell_.assign(n, -1);
   slot_.assign(n, -1);
   img_.assign(3 * static_cast<size_t>(n), 0);
+  cw_.assign(3 * static_cast<size_t>(n), 0.0);
+}
+
+void ShellGrid::blocks(long total, int cap)
+{
+  cap_ = cap;
+  Group empty;
+  empty.x = empty.y = empty.z = v4f{EMPTY, EMPTY, EMPTY, EMPTY};
+  empty.j = v4i{-1, -1, -1, -1};
+  // new vectors (assign would keep the capacity of a larger grid)
+  std::vector<Group>(static_cast<size_t>(total) * (cap / 4), empty).swap(groups_);
+  std::vector<int>(total, 0).swap(cnt_);
+}
+
+// point i at wrapped position cw into slot k of its cell
+void ShellGrid::set_slot(int cell, int k, int i, const double *cw)
+{
+  Group &g = groups_[static_cast<size_t>(cell) * (cap_ / 4) + k / 4];
+  const int l = k % 4;
+  g.x[l] = static_cast<float>(cw[0] - corner(cell_coord(cw[0], 0), 0));
+  g.y[l] = static_cast<float>(cw[1] - corner(cell_coord(cw[1], 1), 1));
+  g.z[l] = static_cast<float>(cw[2] - corner(cell_coord(cw[2], 2), 2));
+  g.j[l] = i;
+  for (int d = 0; d < 3; d++) cw_[3 * static_cast<size_t>(i) + d] = cw[d];
+  cell_[i] = cell;
+  slot_[i] = k;
+}
+
+void ShellGrid::clear_slot(int cell, int k)
+{
+  Group &g = groups_[static_cast<size_t>(cell) * (cap_ / 4) + k / 4];
+  const int l = k % 4;
+  g.x[l] = g.y[l] = g.z[l] = EMPTY;
+  g.j[l] = -1;
 }
 
 // cells at least cell_min_ wide over lo_ .. lo_ + len_, about as many as points at most
@@ -74,37 +110,36 @@ bool ShellGrid::misfit(const double *cw) const
 // point filed again; blocks as large as the fullest cell needs.
 void ShellGrid::regrid(const double *c)
 {
-  std::vector<Entry> pts;
+  // the filed points in the order of their cells and slots
+  std::vector<int> pts;
   pts.reserve(cell_.size());
   for (size_t q = 0; q < cnt_.size(); q++)
-    for (int k = 0; k < cnt_[q]; k++) pts.push_back(entries_[q * cap_ + k]);
+    for (int k = 0; k < cnt_[q]; k++) pts.push_back(groups_[q * (cap_ / 4) + k / 4].j[k % 4]);
   for (int d = 0; d < 3; d++) {
     if (periodic_[d]) continue;
     double lo = c[d], hi = c[d];
-    for (const Entry &e : pts) {
-      lo = std::min(lo, e.c[d]);
-      hi = std::max(hi, e.c[d]);
+    for (const int i : pts) {
+      lo = std::min(lo, cw_[3 * static_cast<size_t>(i) + d]);
+      hi = std::max(hi, cw_[3 * static_cast<size_t>(i) + d]);
     }
     lo_[d] = lo;
     len_[d] = hi - lo;
   }
   const long total = layout(static_cast<int>(cell_.size()));
-  cnt_.assign(total, 0);
-  std::vector<int> where(pts.size());
+  std::vector<int> count(total, 0), where(pts.size());
   int fullest = 1;
   for (size_t p = 0; p < pts.size(); p++) {
-    where[p] = cell_of(pts[p].c);
-    fullest = std::max(fullest, ++cnt_[where[p]] + 1);
+    where[p] = cell_of(&cw_[3 * static_cast<size_t>(pts[p])]);
+    fullest = std::max(fullest, ++count[where[p]] + 1);
   }
-  cap_ = 8;
-  while (cap_ < fullest) cap_ *= 2;
-  entries_.assign(static_cast<size_t>(total) * cap_, empty_entry());
-  std::fill(cnt_.begin(), cnt_.end(), 0);
+  int cap = 8;
+  while (cap < fullest) cap *= 2;
+  blocks(total, cap);
   for (size_t p = 0; p < pts.size(); p++) {
-    const int k = cnt_[where[p]]++;
-    entries_[static_cast<size_t>(where[p]) * cap_ + k] = pts[p];
-    cell_[pts[p].j] = where[p];
-    slot_[pts[p].j] = k;
+    const double cw[3] = {cw_[3 * static_cast<size_t>(pts[p])],
+                          cw_[3 * static_cast<size_t>(pts[p]) + 1],
+                          cw_[3 * static_cast<size_t>(pts[p]) + 2]};
+    set_slot(where[p], cnt_[where[p]]++, pts[p], cw);
   }
   regrids_++;
 }
@@ -113,14 +148,16 @@ void ShellGrid::remove(int i)
 {
   const int c = cell_[i];
   if (c < 0) return;
-  Entry *en = &entries_[static_cast<size_t>(c) * cap_];
   const int last = --cnt_[c];
   const int k = slot_[i];
   if (k != last) {
-    en[k] = en[last];
-    slot_[en[k].j] = k;
+    const Group &g = groups_[static_cast<size_t>(c) * (cap_ / 4) + last / 4];
+    const int m = g.j[last % 4];
+    const double cw[3] = {cw_[3 * static_cast<size_t>(m)], cw_[3 * static_cast<size_t>(m) + 1],
+                          cw_[3 * static_cast<size_t>(m) + 2]};
+    set_slot(c, k, m, cw);
   }
-  en[last] = empty_entry();
+  clear_slot(c, last);
   cell_[i] = slot_[i] = -1;
 }
 
@@ -136,21 +173,24 @@ void ShellGrid::insert(int i, const double *c)
   }
   if (cnt_[cell] == cap_) {
     // a full cell: every block grows (rare; blocks stay contiguous for the queries)
-    const int ncap = 2 * cap_;
-    std::vector<Entry> grown(cnt_.size() * ncap, empty_entry());
-    for (size_t q = 0; q < cnt_.size(); q++)
-      for (int k = 0; k < cnt_[q]; k++) grown[q * ncap + k] = entries_[q * cap_ + k];
-    entries_.swap(grown);
-    cap_ = ncap;
+    const std::vector<Group> old(groups_);
+    const std::vector<int> count(cnt_);
+    const int ocap = cap_;
+    blocks(static_cast<long>(count.size()), 2 * ocap);
+    for (size_t q = 0; q < count.size(); q++) {
+      cnt_[q] = count[q];
+      for (int k = 0; k < count[q]; k++) {
+        const Group &og = old[q * (ocap / 4) + k / 4];
+        Group &ng = groups_[q * (cap_ / 4) + k / 4];
+        const int l = k % 4;
+        ng.x[l] = og.x[l];
+        ng.y[l] = og.y[l];
+        ng.z[l] = og.z[l];
+        ng.j[l] = og.j[l];
+      }
+    }
   }
-  const int k = cnt_[cell]++;
-  Entry &e = entries_[static_cast<size_t>(cell) * cap_ + k];
-  e.c[0] = cw[0];
-  e.c[1] = cw[1];
-  e.c[2] = cw[2];
-  e.j = i;
-  cell_[i] = cell;
-  slot_[i] = k;
+  set_slot(cell, cnt_[cell]++, i, cw);
 }
 
 }    // namespace HardSphere
@@ -230,51 +270,133 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
       }
     }
   }
-  // room for every point the cells in range hold (counted only for very long queries)
+  // per dimension the offset of each cell's corner from the query point (single precision),
+  // and the single-precision test's threshold: a point within the radius passes it whatever
+  // the rounding (for such a point |c - corner| <= radius + |offset|; see ShellGrid::Group)
+  float obuf[3][MAXR];
+  float *of[3];
+  double slack = 0.0;
+  for (int d = 0; d < 3; d++) {
+    if (span[d] <= MAXR) {
+      of[d] = obuf[d];
+    } else {
+      obig_[d].resize(span[d]);
+      of[d] = obig_[d].data();
+    }
+    double omax = 0.0;
+    for (int q = 0; q < span[d]; q++) {
+      const double o = (corner(wc[d][q], d) - pw[d]) + sc[d][q] * len_[d];
+      of[d][q] = static_cast<float>(o);
+      omax = std::max(omax, std::fabs(o));
+    }
+    slack += 4.0 * FLT_EPSILON * (radius + omax) + 1e-14 * (radius + omax + len_[d]);
+  }
+  const double reach = radius * (1.0 + 1e-12) + slack;
+  const float thr = static_cast<float>(reach * reach * (1.0 + 8.0 * FLT_EPSILON));
+  // room for every slot the cells in range hold (counted only for very long queries)
   size_t most = static_cast<size_t>(span[0]) * span[1] * span[2] * cap_;
   if (most > 4096) {
     most = 0;
     for (int z = 0; z < span[2]; z++)
       for (int y = 0; y < span[1]; y++) {
         const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0];
-        for (int xx = 0; xx < span[0]; xx++) most += cnt_[row + wc[0][xx]] + SCAN;
+        for (int xx = 0; xx < span[0]; xx++) most += cnt_[row + wc[0][xx]] + 4;
       }
   }
   if (hits_.size() < most) hits_.resize(most);
   Hit *out = hits_.data();
-  int nhit = 0;
-  const Entry *entries = entries_.data();
+  int ncand = 0;
+  const Group *groups = groups_.data();
   const int *cnt = cnt_.data();
-  const size_t cap = static_cast<size_t>(cap_);
+  const size_t gpc = static_cast<size_t>(cap_ / 4);
+#ifdef HS_GRID_SSE
+  // SSE2: a hit's point and image shift go out as one 16-byte store (the shift in lanes 1-3,
+  // the point in lane 0), each slot where it goes if it is a candidate (a slot that is not is
+  // overwritten by the next one that is, or lies beyond the count): no chain from slot to slot
+  const __m128 thr4 = _mm_set1_ps(thr);
+  const __m128i lane0 = _mm_cvtsi32_si128(-1);
   for (int z = 0; z < span[2]; z++) {
-    const int sz = sc[2][z];
-    const double oz = sz * len_[2] - pw[2];
+    const __m128 oz = _mm_set1_ps(of[2][z]);
     for (int y = 0; y < span[1]; y++) {
-      const int sy = sc[1][y];
-      const double oy = sy * len_[1] - pw[1];
+      const __m128 oy = _mm_set1_ps(of[1][y]);
       const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0];
       for (int xx = 0; xx < span[0]; xx++) {
-        const int sx = sc[0][xx];
-        const double ox = sx * len_[0] - pw[0];
+        const __m128 ox = _mm_set1_ps(of[0][xx]);
+        const __m128i shift = _mm_set_epi32(sc[2][z], sc[1][y], sc[0][xx], 0);
         const int cell = row + wc[0][xx];
-        const Entry *en = entries + static_cast<size_t>(cell) * cap;
+        const Group *g = groups + static_cast<size_t>(cell) * gpc;
         const int m = cnt[cell];
-        // at least the first SCAN slots (empty ones hold a point far away), without a branch:
-        // a hit is written at every slot and kept when it is one
-        const int qend = m > SCAN ? m : SCAN;
-        for (int q = 0; q < qend; q++) {
-          const double dx = en[q].c[0] + ox, dy = en[q].c[1] + oy, dz = en[q].c[2] + oz;
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          Hit &h = out[nhit];
-          h.d2 = d2;
-          h.j = en[q].j;
-          h.s[0] = sx;
-          h.s[1] = sy;
-          h.s[2] = sz;
-          nhit += d2 < r2;
+        // at least the first group (empty slots hold a point far away), without a branch
+        const int ng = m > 4 ? (m + 3) / 4 : 1;
+        for (int q = 0; q < ng; q++) {
+          const __m128 dx = _mm_add_ps(reinterpret_cast<const __m128 &>(g[q].x), ox);
+          const __m128 dy = _mm_add_ps(reinterpret_cast<const __m128 &>(g[q].y), oy);
+          const __m128 dz = _mm_add_ps(reinterpret_cast<const __m128 &>(g[q].z), oz);
+          const __m128 d2 =
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+          const int b = _mm_movemask_ps(_mm_cmple_ps(d2, thr4));
+          const __m128i j = reinterpret_cast<const __m128i &>(g[q].j);
+          const int p1 = ncand + (b & 1), p2 = p1 + ((b >> 1) & 1), p3 = p2 + ((b >> 2) & 1);
+          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[ncand].j),
+                           _mm_or_si128(shift, _mm_and_si128(j, lane0)));
+          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[p1].j),
+                           _mm_or_si128(shift, _mm_and_si128(_mm_srli_si128(j, 4), lane0)));
+          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[p2].j),
+                           _mm_or_si128(shift, _mm_and_si128(_mm_srli_si128(j, 8), lane0)));
+          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[p3].j),
+                           _mm_or_si128(shift, _mm_srli_si128(j, 12)));
+          ncand = p3 + (b >> 3);
         }
       }
     }
+  }
+#else
+  const v4f thr4 = {thr, thr, thr, thr};
+  for (int z = 0; z < span[2]; z++) {
+    const int sz = sc[2][z];
+    const v4f oz = {of[2][z], of[2][z], of[2][z], of[2][z]};
+    for (int y = 0; y < span[1]; y++) {
+      const int sy = sc[1][y];
+      const v4f oy = {of[1][y], of[1][y], of[1][y], of[1][y]};
+      const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0];
+      for (int xx = 0; xx < span[0]; xx++) {
+        const int sx = sc[0][xx];
+        const v4f ox = {of[0][xx], of[0][xx], of[0][xx], of[0][xx]};
+        const int cell = row + wc[0][xx];
+        const Group *g = groups + static_cast<size_t>(cell) * gpc;
+        const int m = cnt[cell];
+        // at least the first group (empty slots hold a point far away), four slots at once and
+        // without a branch: a candidate is written at every slot and kept when it is one
+        const int ng = m > 4 ? (m + 3) / 4 : 1;
+        for (int q = 0; q < ng; q++) {
+          const v4f dx = g[q].x + ox, dy = g[q].y + oy, dz = g[q].z + oz;
+          const v4i in = (dx * dx + dy * dy + dz * dz) <= thr4;
+          for (int l = 0; l < 4; l++) {
+            Hit &h = out[ncand];
+            h.j = g[q].j[l];
+            h.s[0] = sx;
+            h.s[1] = sy;
+            h.s[2] = sz;
+            ncand -= in[l];
+          }
+        }
+      }
+    }
+  }
+#endif
+  // the exact test of the candidates, in double precision from the wrapped positions
+  int nhit = 0;
+  const double *cw = cw_.data();
+  for (int h = 0; h < ncand; h++) {
+    const Hit e = out[h];
+    if (e.j < 0) continue;    // an empty slot (only radii beyond 1e18 let one pass)
+    const double *c = cw + 3 * static_cast<size_t>(e.j);
+    const double dx = c[0] + (e.s[0] * len_[0] - pw[0]), dy = c[1] + (e.s[1] * len_[1] - pw[1]),
+                 dz = c[2] + (e.s[2] * len_[2] - pw[2]);
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    out[nhit] = e;
+    out[nhit].d2 = d2;
+    nhit += d2 < r2;
   }
   return nhit;
 }

@@ -35,7 +35,7 @@ class ShellGrid {
   double memory_bytes() const
   {
     return static_cast<double>(
-        entries_.capacity() * sizeof(Entry) +
+        groups_.capacity() * sizeof(Group) + cw_.capacity() * sizeof(double) +
         (cnt_.capacity() + cell_.capacity() + slot_.capacity() + img_.capacity()) * sizeof(int));
   }
 
@@ -48,26 +48,36 @@ class ShellGrid {
   int ncell_[3] = {1, 1, 1};
   double lo_[3] = {0, 0, 0}, len_[3] = {0, 0, 0}, width_[3] = {1, 1, 1};
   bool periodic_[3] = {false, false, false};
-  // per cell a block of cap_ entries (wrapped position and point index), cnt_ of them used
-  // (the others empty: far away)
-  struct Entry {
-    double c[3];
-    int j;
+  // Per cell a block of cap_ slots in groups of four (one cache line each), cnt_ of them used;
+  // a slot holds a point's index and its wrapped position relative to the cell's lower corner
+  // in single precision: a query's first, conservative test (four slots at once). The exact
+  // test of the few that pass uses the point's wrapped position in double precision (cw_).
+  typedef float v4f __attribute__((vector_size(16)));
+  typedef int v4i __attribute__((vector_size(16)));
+  struct alignas(64) Group {
+    v4f x, y, z;
+    v4i j;
   };
-  static constexpr int SCAN = 4;    // slots of each cell a query scans without a branch
   // an empty slot: a point so far away that no query finds it (its squared distance stays
-  // finite), so that the first SCAN slots of every cell are scanned without a branch
-  static Entry empty_entry() { return {{1e150, 1e150, 1e150}, -1}; }
-  int cap_ = 8;
+  // finite), so that the first group of every cell is scanned without a branch
+  static constexpr float EMPTY = 1e18f;
+  int cap_ = 8;              // slots per cell (a multiple of 4)
   double cell_min_ = 0.0;    // the smallest cell width asked for
   double reach3_ = 0.0;      // queries up to this radius need only a cell and its neighbours
   int regrids_ = 0;
-  std::vector<Entry> entries_;
+  std::vector<Group> groups_;
   std::vector<int> cnt_;
   std::vector<int> cell_, slot_;    // per point: its cell (-1: not filed) and slot there
   std::vector<int> img_;            // per point: c = wrapped position + img L
+  std::vector<double> cw_;          // per point: its wrapped position
 
-  // hits of the last query: point and the image shift of its cell
+  void set_slot(int cell, int k, int i, const double *cw);
+  void clear_slot(int cell, int k);
+  void blocks(long total, int cap);    // every block empty, cap slots each
+  double corner(int c, int d) const { return lo_[d] + c * width_[d]; }
+
+  // hits of the last query (first the candidates of the single-precision test): point and
+  // the image shift of its cell
   struct Hit {
     double d2;
     int j;
@@ -75,6 +85,7 @@ class ShellGrid {
   };
   mutable std::vector<Hit> hits_;
   mutable std::vector<int> wbig_[3], sbig_[3];    // cell ranges of very long queries
+  mutable std::vector<float> obig_[3];
   // fills hits_ for a query (returns their number) and the image of p
   int collect(const double *p, double radius, int *pimg) const;
 

@@ -162,3 +162,50 @@ TEST(ShellGrid, NarrowQueriesMatchBruteForce)
       }
     }
 }
+
+// A query's first test runs in single precision with a margin for its round-off: points a hair
+// inside the radius (1e-9 relative, far below float resolution) are all found and those a hair
+// outside are not, also in a box far from the origin, across periodic boundaries, and in the
+// long-query path (radius wider than a cell).
+TEST(ShellGrid, PointsAHairInsideTheRadiusAreFound)
+{
+  const double lo[3] = {1.0e5, -3.0e4, 7.0}, L[3] = {20.0, 18.5, 21.0};
+  const double hi[3] = {lo[0] + L[0], lo[1] + L[1], lo[2] + L[2]};
+  const bool per[3] = {true, true, false};
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> gauss;
+  for (const double radius : {1.5, 3.7}) {
+    ShellGrid g;
+    const int n = 600;
+    g.build(lo, hi, per, 1.5, n);
+    std::vector<double> c(3 * n), p(3 * n / 2);
+    int in_found = 0, out_found = 0;
+    for (int m = 0; m < n / 2; m++) {
+      // a query point (near the periodic edges for a quarter of them) and two points on a
+      // random direction from it: one 1e-9 inside the radius, one 1e-9 outside
+      for (int q = 0; q < 3; q++) {
+        const double f = m % 4 == 0 && q < 2 ? (u(rng) < 0.5 ? 0.01 : 0.99) : 0.1 + 0.8 * u(rng);
+        p[3 * m + q] = lo[q] + f * L[q];
+      }
+      double e[3], s = 0.0;
+      for (double &x : e) {
+        x = gauss(rng);
+        s += x * x;
+      }
+      for (int k = 0; k < 2; k++) {
+        const double d = radius * (k == 0 ? 1.0 - 1e-9 : 1.0 + 1e-9) / std::sqrt(s);
+        for (int q = 0; q < 3; q++) c[3 * (2 * m + k) + q] = p[3 * m + q] + d * e[q];
+        g.insert(2 * m + k, &c[3 * (2 * m + k)]);
+      }
+    }
+    for (int m = 0; m < n / 2; m++) {
+      g.query(&p[3 * m], radius, [&](int j, const int *, double) {
+        if (j == 2 * m) in_found++;
+        if (j == 2 * m + 1) out_found++;
+      });
+    }
+    EXPECT_EQ(in_found, n / 2) << "radius " << radius;
+    EXPECT_EQ(out_found, 0) << "radius " << radius;
+  }
+}
