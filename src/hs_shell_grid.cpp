@@ -293,110 +293,97 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
   }
   const double reach = radius * (1.0 + 1e-12) + slack;
   const float thr = static_cast<float>(reach * reach * (1.0 + 8.0 * FLT_EPSILON));
-  // room for every slot the cells in range hold (counted only for very long queries)
-  size_t most = static_cast<size_t>(span[0]) * span[1] * span[2] * cap_;
-  if (most > 4096) {
+  // room for every group the cells in range hold (counted only for very long queries)
+  size_t most = static_cast<size_t>(span[0]) * span[1] * span[2] * (cap_ / 4);
+  if (most > 1024) {
     most = 0;
     for (int z = 0; z < span[2]; z++)
       for (int y = 0; y < span[1]; y++) {
         const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0];
-        for (int xx = 0; xx < span[0]; xx++) most += cnt_[row + wc[0][xx]] + 4;
+        for (int xx = 0; xx < span[0]; xx++) most += cnt_[row + wc[0][xx]] / 4 + 1;
       }
   }
-  if (hits_.size() < most) hits_.resize(most);
-  Hit *out = hits_.data();
-  int ncand = 0;
+  if (ghits_.size() < most) ghits_.resize(most);
+  if (hits_.size() < 4 * most) hits_.resize(4 * most);
+  // the scan: four slots at once, without a branch; each group is written out with the slots
+  // that pass (a bit each) and kept when any does
+  GroupHit *gh = ghits_.data();
+  int ngh = 0;
   const Group *groups = groups_.data();
   const int *cnt = cnt_.data();
-  const size_t gpc = static_cast<size_t>(cap_ / 4);
+  const int gpc = cap_ / 4;
 #ifdef HS_GRID_SSE
-  // SSE2: a hit's point and image shift go out as one 16-byte store (the shift in lanes 1-3,
-  // the point in lane 0), each slot where it goes if it is a candidate (a slot that is not is
-  // overwritten by the next one that is, or lies beyond the count): no chain from slot to slot
   const __m128 thr4 = _mm_set1_ps(thr);
-  const __m128i lane0 = _mm_cvtsi32_si128(-1);
-  for (int z = 0; z < span[2]; z++) {
-    const __m128 oz = _mm_set1_ps(of[2][z]);
-    for (int y = 0; y < span[1]; y++) {
-      const __m128 oy = _mm_set1_ps(of[1][y]);
-      const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0];
-      for (int xx = 0; xx < span[0]; xx++) {
-        const __m128 ox = _mm_set1_ps(of[0][xx]);
-        const __m128i shift = _mm_set_epi32(sc[2][z], sc[1][y], sc[0][xx], 0);
-        const int cell = row + wc[0][xx];
-        const Group *g = groups + static_cast<size_t>(cell) * gpc;
-        const int m = cnt[cell];
-        // at least the first group (empty slots hold a point far away), without a branch
-        const int ng = m > 4 ? (m + 3) / 4 : 1;
-        for (int q = 0; q < ng; q++) {
-          const __m128 dx = _mm_add_ps(reinterpret_cast<const __m128 &>(g[q].x), ox);
-          const __m128 dy = _mm_add_ps(reinterpret_cast<const __m128 &>(g[q].y), oy);
-          const __m128 dz = _mm_add_ps(reinterpret_cast<const __m128 &>(g[q].z), oz);
-          const __m128 d2 =
-              _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-          const int b = _mm_movemask_ps(_mm_cmple_ps(d2, thr4));
-          const __m128i j = reinterpret_cast<const __m128i &>(g[q].j);
-          const int p1 = ncand + (b & 1), p2 = p1 + ((b >> 1) & 1), p3 = p2 + ((b >> 2) & 1);
-          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[ncand].j),
-                           _mm_or_si128(shift, _mm_and_si128(j, lane0)));
-          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[p1].j),
-                           _mm_or_si128(shift, _mm_and_si128(_mm_srli_si128(j, 4), lane0)));
-          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[p2].j),
-                           _mm_or_si128(shift, _mm_and_si128(_mm_srli_si128(j, 8), lane0)));
-          _mm_storeu_si128(reinterpret_cast<__m128i *>(&out[p3].j),
-                           _mm_or_si128(shift, _mm_srli_si128(j, 12)));
-          ncand = p3 + (b >> 3);
-        }
-      }
-    }
-  }
 #else
   const v4f thr4 = {thr, thr, thr, thr};
+#endif
   for (int z = 0; z < span[2]; z++) {
-    const int sz = sc[2][z];
-    const v4f oz = {of[2][z], of[2][z], of[2][z], of[2][z]};
     for (int y = 0; y < span[1]; y++) {
-      const int sy = sc[1][y];
+      const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0], yz = y | z << 16;
+#ifdef HS_GRID_SSE
+      const __m128 oy = _mm_set1_ps(of[1][y]), oz = _mm_set1_ps(of[2][z]);
+#else
       const v4f oy = {of[1][y], of[1][y], of[1][y], of[1][y]};
-      const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0];
+      const v4f oz = {of[2][z], of[2][z], of[2][z], of[2][z]};
+#endif
       for (int xx = 0; xx < span[0]; xx++) {
-        const int sx = sc[0][xx];
-        const v4f ox = {of[0][xx], of[0][xx], of[0][xx], of[0][xx]};
         const int cell = row + wc[0][xx];
-        const Group *g = groups + static_cast<size_t>(cell) * gpc;
-        const int m = cnt[cell];
-        // at least the first group (empty slots hold a point far away), four slots at once and
-        // without a branch: a candidate is written at every slot and kept when it is one
+        const int g0 = cell * gpc, m = cnt[cell];
+        // at least the first group (empty slots hold a point far away)
         const int ng = m > 4 ? (m + 3) / 4 : 1;
+#ifdef HS_GRID_SSE
+        const __m128 ox = _mm_set1_ps(of[0][xx]);
+#else
+        const v4f ox = {of[0][xx], of[0][xx], of[0][xx], of[0][xx]};
+#endif
         for (int q = 0; q < ng; q++) {
-          const v4f dx = g[q].x + ox, dy = g[q].y + oy, dz = g[q].z + oz;
+          const Group &G = groups[g0 + q];
+#ifdef HS_GRID_SSE
+          const __m128 dx = _mm_add_ps(reinterpret_cast<const __m128 &>(G.x), ox);
+          const __m128 dy = _mm_add_ps(reinterpret_cast<const __m128 &>(G.y), oy);
+          const __m128 dz = _mm_add_ps(reinterpret_cast<const __m128 &>(G.z), oz);
+          const __m128 d2 =
+              _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+          const int bits = _mm_movemask_ps(_mm_cmple_ps(d2, thr4));
+#else
+          const v4f dx = G.x + ox, dy = G.y + oy, dz = G.z + oz;
           const v4i in = (dx * dx + dy * dy + dz * dz) <= thr4;
-          for (int l = 0; l < 4; l++) {
-            Hit &h = out[ncand];
-            h.j = g[q].j[l];
-            h.s[0] = sx;
-            h.s[1] = sy;
-            h.s[2] = sz;
-            ncand -= in[l];
-          }
+          const int bits = (in[0] & 1) | (in[1] & 2) | (in[2] & 4) | (in[3] & 8);
+#endif
+          GroupHit &r = gh[ngh];
+          r.g = g0 + q;
+          r.bits = bits;
+          r.x = xx;
+          r.yz = yz;
+          ngh += bits != 0;
         }
       }
     }
   }
-#endif
-  // the exact test of the candidates, in double precision from the wrapped positions
+  // the exact test of the slots that passed, in double precision from the wrapped positions,
+  // in the order of the scan
+  Hit *out = hits_.data();
   int nhit = 0;
   const double *cw = cw_.data();
-  for (int h = 0; h < ncand; h++) {
-    const Hit e = out[h];
-    if (e.j < 0) continue;    // an empty slot (only radii beyond 1e18 let one pass)
-    const double *c = cw + 3 * static_cast<size_t>(e.j);
-    const double dx = c[0] + (e.s[0] * len_[0] - pw[0]), dy = c[1] + (e.s[1] * len_[1] - pw[1]),
-                 dz = c[2] + (e.s[2] * len_[2] - pw[2]);
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    out[nhit] = e;
-    out[nhit].d2 = d2;
-    nhit += d2 < r2;
+  for (int k = 0; k < ngh; k++) {
+    const GroupHit &r = gh[k];
+    const Group &G = groups[r.g];
+    const int sx = sc[0][r.x], sy = sc[1][r.yz & 0xffff], sz = sc[2][r.yz >> 16];
+    const double ox = sx * len_[0] - pw[0], oy = sy * len_[1] - pw[1], oz = sz * len_[2] - pw[2];
+    for (int bits = r.bits; bits; bits &= bits - 1) {
+      const int j = G.j[__builtin_ctz(bits)];
+      if (j < 0) continue;    // an empty slot (only radii beyond 1e18 let one pass)
+      const double *c = cw + 3 * static_cast<size_t>(j);
+      const double dx = c[0] + ox, dy = c[1] + oy, dz = c[2] + oz;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      Hit &h = out[nhit];
+      h.d2 = d2;
+      h.j = j;
+      h.s[0] = sx;
+      h.s[1] = sy;
+      h.s[2] = sz;
+      nhit += d2 < r2;
+    }
   }
   return nhit;
 }

@@ -84,6 +84,12 @@ class ShellGrid {
     int s[3];
   };
   mutable std::vector<Hit> hits_;
+  // groups of the last query with slots that passed the single-precision test: the group, its
+  // slots that did (bit l: slot l), and the x and y, z indices of its cell in the query's range
+  struct GroupHit {
+    int g, bits, x, yz;
+  };
+  mutable std::vector<GroupHit> ghits_;
   mutable std::vector<int> wbig_[3], sbig_[3];    // cell ranges of very long queries
   mutable std::vector<float> obig_[3];
   // fills hits_ for a query (returns their number) and the image of p
