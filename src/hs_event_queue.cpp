@@ -15,13 +15,8 @@ void EventQueue::reset(int n, double t, double w)
   int nb = 64;
   while (nb < 4 * n) nb *= 2;
   mask_ = nb - 1;
-  head_.assign(nb, -1);
-  count_.assign(nb, 0);
-  sorted_.assign(nb, 0);
-  key_.assign(n, 1e300);
-  next_.assign(n, -1);
-  prev_.assign(n, -1);
-  where_.assign(n, NONE);
+  bk_.assign(nb, Bucket{-1, 0, 0});
+  it_.assign(n, Item{1e300, -1, -1, NONE});
   far_head_ = -1;
   nring_ = 0;
   t0_ = t;
@@ -34,42 +29,38 @@ void EventQueue::reset(int n, double t, double w)
 
 double EventQueue::memory_bytes() const
 {
-  return static_cast<double>(key_.capacity() * sizeof(double) +
-                             (next_.capacity() + prev_.capacity() + where_.capacity() +
-                              head_.capacity() + count_.capacity()) *
-                                 sizeof(int) +
-                             sorted_.capacity());
+  return static_cast<double>(it_.capacity() * sizeof(Item) + bk_.capacity() * sizeof(Bucket));
 }
 
 void EventQueue::link(int i)
 {
-  const int64_t d = day(key_[i]);
-  int &head = d < 0 ? far_head_ : head_[d & mask_];
+  const int64_t d = day(it_[i].key);
+  int &head = d < 0 ? far_head_ : bk_[d & mask_].head;
   if (d < 0) {
-    where_[i] = FAR;
-    far_min_ = std::min(far_min_, key_[i]);
+    it_[i].where = FAR;
+    far_min_ = std::min(far_min_, it_[i].key);
   } else {
     const int b = static_cast<int>(d & mask_);
-    where_[i] = b;
-    count_[b]++;
+    it_[i].where = b;
+    bk_[b].count++;
     nring_++;
-    if (sorted_[b]) {
+    if (bk_[b].sorted) {
       // an ordered day: the item goes to its place
       int p = -1, q = head;
-      while (q >= 0 && (key_[q] < key_[i] || (key_[q] == key_[i] && q < i))) {
+      while (q >= 0 && (it_[q].key < it_[i].key || (it_[q].key == it_[i].key && q < i))) {
         p = q;
-        q = next_[q];
+        q = it_[q].next;
       }
-      prev_[i] = p;
-      next_[i] = q;
-      if (q >= 0) prev_[q] = i;
-      (p >= 0 ? next_[p] : head) = i;
+      it_[i].prev = p;
+      it_[i].next = q;
+      if (q >= 0) it_[q].prev = i;
+      (p >= 0 ? it_[p].next : head) = i;
       return;
     }
   }
-  prev_[i] = -1;
-  next_[i] = head;
-  if (head >= 0) prev_[head] = i;
+  it_[i].prev = -1;
+  it_[i].next = head;
+  if (head >= 0) it_[head].prev = i;
   head = i;
 }
 
@@ -79,45 +70,45 @@ void EventQueue::link(int i)
 void EventQueue::order_day(int b)
 {
   std::vector<int> items;
-  items.reserve(count_[b]);
-  for (int i = head_[b]; i >= 0; i = next_[i]) items.push_back(i);
+  items.reserve(bk_[b].count);
+  for (int i = bk_[b].head; i >= 0; i = it_[i].next) items.push_back(i);
   std::sort(items.begin(), items.end(), [&](int a, int c) {
-    return key_[a] < key_[c] || (key_[a] == key_[c] && a < c);
+    return it_[a].key < it_[c].key || (it_[a].key == it_[c].key && a < c);
   });
   int p = -1;
   for (int i : items) {
-    prev_[i] = p;
-    next_[i] = -1;
-    (p >= 0 ? next_[p] : head_[b]) = i;
+    it_[i].prev = p;
+    it_[i].next = -1;
+    (p >= 0 ? it_[p].next : bk_[b].head) = i;
     p = i;
   }
-  sorted_[b] = 1;
+  bk_[b].sorted = 1;
 }
 
 void EventQueue::unlink(int i)
 {
-  const int b = where_[i];
+  const int b = it_[i].where;
   if (b == NONE) return;
-  int &head = b == FAR ? far_head_ : head_[b];
-  if (prev_[i] >= 0)
-    next_[prev_[i]] = next_[i];
+  int &head = b == FAR ? far_head_ : bk_[b].head;
+  if (it_[i].prev >= 0)
+    it_[it_[i].prev].next = it_[i].next;
   else
-    head = next_[i];
-  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+    head = it_[i].next;
+  if (it_[i].next >= 0) it_[it_[i].next].prev = it_[i].prev;
   if (b != FAR) {
-    count_[b]--;
+    bk_[b].count--;
     nring_--;
-    if (count_[b] == 0) sorted_[b] = 0;
+    if (bk_[b].count == 0) bk_[b].sorted = 0;
   }
-  where_[i] = NONE;
+  it_[i].where = NONE;
 }
 
 void EventQueue::update(int i, double key)
 {
   const int64_t d = day(key);
   const int b = d < 0 ? FAR : static_cast<int>(d & mask_);
-  key_[i] = key;
-  if (b == where_[i] && (b == FAR || !sorted_[b])) {    // the same day, or the far list
+  it_[i].key = key;
+  if (b == it_[i].where && (b == FAR || !bk_[b].sorted)) {    // the same day, or the far list
     if (b == FAR) far_min_ = std::min(far_min_, key);
     return;
   }
@@ -132,12 +123,12 @@ void EventQueue::migrate()
   far_min_ = 1e300;
   int i = far_head_;
   while (i >= 0) {
-    const int nx = next_[i];
-    if (day(key_[i]) >= 0) {
+    const int nx = it_[i].next;
+    if (day(it_[i].key) >= 0) {
       unlink(i);
       link(i);
     } else
-      far_min_ = std::min(far_min_, key_[i]);
+      far_min_ = std::min(far_min_, it_[i].key);
     i = nx;
   }
 }
@@ -149,7 +140,7 @@ int EventQueue::front()
       // the ring is empty: the current day jumps to the earliest far item's
       if (far_head_ < 0) return -1;
       double m = 1e300;
-      for (int i = far_head_; i >= 0; i = next_[i]) m = std::min(m, key_[i]);
+      for (int i = far_head_; i >= 0; i = it_[i].next) m = std::min(m, it_[i].key);
       if (!(m < 1e300)) return -1;    // nothing will ever happen
       // days counted afresh from the earliest key (the ring is empty): day numbers stay small
       t0_ = m;
@@ -160,26 +151,26 @@ int EventQueue::front()
     // far items may be due today (far_min_ is a lower bound of their keys)
     if ((far_min_ - t0_) * inv_w_ < static_cast<double>(cur_ + 1)) migrate();
     const int b = static_cast<int>(cur_ & mask_);
-    if (count_[b] == 0) {
+    if (bk_[b].count == 0) {
       cur_++;
       continue;
     }
-    if (sorted_[b]) return head_[b];
-    int best = head_[b];
-    for (int i = next_[best]; i >= 0; i = next_[i])
-      if (key_[i] < key_[best] || (key_[i] == key_[best] && i < best)) best = i;
-    if (count_[b] > LONG_DAY) {
+    if (bk_[b].sorted) return bk_[b].head;
+    int best = bk_[b].head;
+    for (int i = it_[best].next; i >= 0; i = it_[i].next)
+      if (it_[i].key < it_[best].key || (it_[i].key == it_[best].key && i < best)) best = i;
+    if (bk_[b].count > LONG_DAY) {
       // a crowded day (a burst of events, as in a collapsing cluster): days short enough to
       // spread its keys, unless they are all the same
-      double hi = key_[best];
-      for (int i = head_[b]; i >= 0; i = next_[i]) hi = std::max(hi, key_[i]);
-      const double span = hi - key_[best];
+      double hi = it_[best].key;
+      for (int i = bk_[b].head; i >= 0; i = it_[i].next) hi = std::max(hi, it_[i].key);
+      const double span = hi - it_[best].key;
       if (span > 1e-12 * (std::fabs(hi) + w_)) {
         set_width(std::max(span / LONG_DAY, w_ / 1024.0));
         continue;
       }
       order_day(b);
-      return head_[b];
+      return bk_[b].head;
     }
     return best;
   }
@@ -191,9 +182,9 @@ void EventQueue::set_width(double w)
   // the current day becomes the day of the earliest key under the new width
   const int n = size();
   double m = 1e300;
-  for (int i = 0; i < n; i++) m = std::min(m, key_[i]);
+  for (int i = 0; i < n; i++) m = std::min(m, it_[i].key);
   for (int i = 0; i < n; i++) unlink(i);
-  std::fill(sorted_.begin(), sorted_.end(), 0);
+  for (Bucket &b : bk_) b.sorted = 0;
   w_ = w;
   inv_w_ = 1.0 / w;
   if (m < 1e300) t0_ = m;    // days counted afresh from the earliest key

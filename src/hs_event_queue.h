@@ -30,29 +30,36 @@ class EventQueue {
   void set_width(double w);
   double width() const { return w_; }
   void update(int i, double key);
-  double key(int i) const { return key_[i]; }
+  double key(int i) const { return it_[i].key; }
   // the earliest item and its key (1e300 when every key is 'never'); advances the current day
   int front();
   double front_key()
   {
     const int i = front();
-    return i < 0 ? 1e300 : key_[i];
+    return i < 0 ? 1e300 : it_[i].key;
   }
-  int size() const { return static_cast<int>(key_.size()); }
+  int size() const { return static_cast<int>(it_.size()); }
   int64_t migrations() const { return migrations_; }    // times the far list was taken in
   double memory_bytes() const;
 
  private:
   static constexpr int FAR = -1, NONE = -2;
   static constexpr int LONG_DAY = 64;    // a day with more items than this is cut finer
-  std::vector<double> key_;
-  std::vector<int> next_, prev_, where_;    // list links; bucket of each item, FAR or NONE
-  std::vector<int> head_;                   // first item of each bucket (-1: empty)
-  std::vector<int> count_;                  // items per bucket
-  std::vector<char> sorted_;                // bucket kept in order (a crowded day of ties)
-  int far_head_ = -1, nring_ = 0;           // far list; items in the ring
-  int64_t cur_ = 0;                         // the current day
-  int mask_ = 0;                            // nb - 1
+  // per item its key, list links and bucket (FAR or NONE), together in one cache line
+  struct alignas(32) Item {
+    double key;
+    int next, prev, where;
+  };
+  // per bucket its first item (-1: empty), number of items, and whether it is kept in order
+  // (a crowded day of ties)
+  struct Bucket {
+    int head, count, sorted;
+  };
+  std::vector<Item> it_;
+  std::vector<Bucket> bk_;
+  int far_head_ = -1, nring_ = 0;    // far list; items in the ring
+  int64_t cur_ = 0;                  // the current day
+  int mask_ = 0;                     // nb - 1
   double w_ = 1.0, inv_w_ = 1.0, t0_ = 0.0;
   double far_min_ = 1e300;    // a lower bound of the far keys (exact after a migration)
   int64_t migrations_ = 0;
