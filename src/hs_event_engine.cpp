@@ -221,7 +221,7 @@ void EventEngine::rebuild(int i, double t, StepStats &st)
   // i leaves its neighbours' lists: each mirror entry is replaced by its list's last one (whose
   // own mirror then learns where it went)
   for (const Neighbour &e : nb_[i]) {
-    std::vector<Neighbour> &l = nb_[e.j];
+    NeighbourList &l = nb_[e.j];
     const int p = e.back, last = static_cast<int>(l.size()) - 1;
     if (p != last) {
       l[p] = l[last];
@@ -390,7 +390,7 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
   double best = 1e300;
   int bj = -1;
   int64_t bimg = 0;
-  const std::vector<Neighbour> &nbi = nb_[i];
+  const NeighbourList &nbi = nb_[i];
   const size_t nn = nbi.size();
   if (!voided(i) && nn > 0) {
     const Sphere &si = sp_[i];
@@ -984,7 +984,7 @@ void EventEngine::remap(const std::vector<int> &old_of_new)
   std::vector<uint32_t> count2(nn, 0), pcount2(nn, 0);
   std::vector<int> pj2(nn, -1), sw2(static_cast<size_t>(nn) * ns_, 0);
   std::vector<int64_t> pimg2(nn, 0);
-  std::vector<std::vector<Neighbour>> nb2(nn);
+  std::vector<NeighbourList> nb2(nn);
   std::vector<char> todo(nn, 0);    // 1: new, 2: kept but its pair partner is gone
   for (int k = 0; k < nn; k++) {
     const int o = old_of_new[k];
@@ -1024,7 +1024,7 @@ void EventEngine::remap(const std::vector<int> &old_of_new)
   // the mirror entries' places in the kept lists
   for (int k = 0; k < nn; k++)
     for (Neighbour &e : nb2[k]) {
-      const std::vector<Neighbour> &l = nb2[e.j];
+      const NeighbourList &l = nb2[e.j];
       const int64_t back = negate_image(e.img);
       for (size_t q = 0; q < l.size(); q++)
         if (l[q].j == k && l[q].img == back) {

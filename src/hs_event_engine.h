@@ -49,6 +49,7 @@
 
 #include "hs_event_queue.h"
 #include "hs_shell_grid.h"
+#include "hs_small_list.h"
 
 #include <cstdint>
 #include <vector>
@@ -383,7 +384,10 @@ class EventEngine {
   std::vector<double> soff_;       // local mode: offset of each copy's frame (image * len)
   std::vector<int> shift_;         // per sphere: periodic image it is handed out in
   std::vector<uint32_t> count_;    // changes of each sphere's trajectory
-  std::vector<std::vector<Neighbour>> nb_;
+  // each sphere's neighbours, up to 15 inside its own slot (one cache line for its size and
+  // first entries)
+  using NeighbourList = SmallList<Neighbour, 15>;
+  std::vector<NeighbourList> nb_;
   std::vector<double> xout_, vout_;    // what the last step handed out
   std::vector<double> rprev_, mprev_;
   std::vector<int> tprev_, maskprev_;

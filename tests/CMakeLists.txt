@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(test_kernels unit/test_collision.cpp unit/test_contact.cpp unit/test_engine.cpp
   unit/test_wall.cpp unit/test_psi6.cpp unit/test_msd.cpp
   unit/test_strings.cpp unit/test_trajectory.cpp unit/test_gravity.cpp unit/test_shell_grid.cpp
+  unit/test_small_list.cpp
   unit/test_event_queue.cpp)
 target_link_libraries(test_kernels PRIVATE hskernels GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
