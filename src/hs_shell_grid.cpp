@@ -25,8 +25,7 @@ void ShellGrid::build(const double *lo, const double *hi, const bool *periodic, 
   blocks(layout(n), 8);
   cell_.assign(n, -1);
   slot_.assign(n, -1);
-  img_.assign(3 * static_cast<size_t>(n), 0);
-  cw_.assign(3 * static_cast<size_t>(n), 0.0);
+  pt_.assign(n, Point{{0.0, 0.0, 0.0}, {0, 0, 0}});
 }
 
 void ShellGrid::blocks(long total, int cap)
@@ -49,7 +48,7 @@ void ShellGrid::set_slot(int cell, int k, int i, const double *cw)
   g.y[l] = static_cast<float>(cw[1] - corner(cell_coord(cw[1], 1), 1));
   g.z[l] = static_cast<float>(cw[2] - corner(cell_coord(cw[2], 2), 2));
   g.j[l] = i;
-  for (int d = 0; d < 3; d++) cw_[3 * static_cast<size_t>(i) + d] = cw[d];
+  for (int d = 0; d < 3; d++) pt_[i].cw[d] = cw[d];
   cell_[i] = cell;
   slot_[i] = k;
 }
@@ -119,8 +118,8 @@ void ShellGrid::regrid(const double *c)
     if (periodic_[d]) continue;
     double lo = c[d], hi = c[d];
     for (const int i : pts) {
-      lo = std::min(lo, cw_[3 * static_cast<size_t>(i) + d]);
-      hi = std::max(hi, cw_[3 * static_cast<size_t>(i) + d]);
+      lo = std::min(lo, pt_[i].cw[d]);
+      hi = std::max(hi, pt_[i].cw[d]);
     }
     lo_[d] = lo;
     len_[d] = hi - lo;
@@ -129,16 +128,14 @@ void ShellGrid::regrid(const double *c)
   std::vector<int> count(total, 0), where(pts.size());
   int fullest = 1;
   for (size_t p = 0; p < pts.size(); p++) {
-    where[p] = cell_of(&cw_[3 * static_cast<size_t>(pts[p])]);
+    where[p] = cell_of(pt_[pts[p]].cw);
     fullest = std::max(fullest, ++count[where[p]] + 1);
   }
   int cap = 8;
   while (cap < fullest) cap *= 2;
   blocks(total, cap);
   for (size_t p = 0; p < pts.size(); p++) {
-    const double cw[3] = {cw_[3 * static_cast<size_t>(pts[p])],
-                          cw_[3 * static_cast<size_t>(pts[p]) + 1],
-                          cw_[3 * static_cast<size_t>(pts[p]) + 2]};
+    const double cw[3] = {pt_[pts[p]].cw[0], pt_[pts[p]].cw[1], pt_[pts[p]].cw[2]};
     set_slot(where[p], cnt_[where[p]]++, pts[p], cw);
   }
   regrids_++;
@@ -153,8 +150,7 @@ void ShellGrid::remove(int i)
   if (k != last) {
     const Group &g = groups_[static_cast<size_t>(c) * (cap_ / 4) + last / 4];
     const int m = g.j[last % 4];
-    const double cw[3] = {cw_[3 * static_cast<size_t>(m)], cw_[3 * static_cast<size_t>(m) + 1],
-                          cw_[3 * static_cast<size_t>(m) + 2]};
+    const double cw[3] = {pt_[m].cw[0], pt_[m].cw[1], pt_[m].cw[2]};
     set_slot(c, k, m, cw);
   }
   clear_slot(c, last);
@@ -165,7 +161,7 @@ void ShellGrid::insert(int i, const double *c)
 {
   remove(i);
   double cw[3];
-  wrap(c, cw, &img_[3 * i]);
+  wrap(c, cw, pt_[i].img);
   int cell = cell_of(cw);
   if (cnt_[cell] == cap_ && cap_ >= 32 && misfit(cw)) {
     regrid(cw);
@@ -364,7 +360,7 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
   // in the order of the scan
   Hit *out = hits_.data();
   int nhit = 0;
-  const double *cw = cw_.data();
+  const Point *pt = pt_.data();
   for (int k = 0; k < ngh; k++) {
     const GroupHit &r = gh[k];
     const Group &G = groups[r.g];
@@ -373,7 +369,7 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
     for (int bits = r.bits; bits; bits &= bits - 1) {
       const int j = G.j[__builtin_ctz(bits)];
       if (j < 0) continue;    // an empty slot (only radii beyond 1e18 let one pass)
-      const double *c = cw + 3 * static_cast<size_t>(j);
+      const double *c = pt[j].cw;
       const double dx = c[0] + ox, dy = c[1] + oy, dz = c[2] + oz;
       const double d2 = dx * dx + dy * dy + dz * dz;
       Hit &h = out[nhit];

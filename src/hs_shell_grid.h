@@ -34,9 +34,9 @@ class ShellGrid {
   int regrids() const { return regrids_; }    // times the grid was laid anew over its points
   double memory_bytes() const
   {
-    return static_cast<double>(
-        groups_.capacity() * sizeof(Group) + cw_.capacity() * sizeof(double) +
-        (cnt_.capacity() + cell_.capacity() + slot_.capacity() + img_.capacity()) * sizeof(int));
+    return static_cast<double>(groups_.capacity() * sizeof(Group) + pt_.capacity() * sizeof(Point) +
+                               (cnt_.capacity() + cell_.capacity() + slot_.capacity()) *
+                                   sizeof(int));
   }
 
   // Calls f(j, k, d2) for each filed point j and integer image vector k (k[d] = 0 in
@@ -51,7 +51,7 @@ class ShellGrid {
   // Per cell a block of cap_ slots in groups of four (one cache line each), cnt_ of them used;
   // a slot holds a point's index and its wrapped position relative to the cell's lower corner
   // in single precision: a query's first, conservative test (four slots at once). The exact
-  // test of the few that pass uses the point's wrapped position in double precision (cw_).
+  // test of the few that pass uses the point's wrapped position in double precision (pt_).
   typedef float v4f __attribute__((vector_size(16)));
   typedef int v4i __attribute__((vector_size(16)));
   struct alignas(64) Group {
@@ -68,8 +68,12 @@ class ShellGrid {
   std::vector<Group> groups_;
   std::vector<int> cnt_;
   std::vector<int> cell_, slot_;    // per point: its cell (-1: not filed) and slot there
-  std::vector<int> img_;            // per point: c = wrapped position + img L
-  std::vector<double> cw_;          // per point: its wrapped position
+  // per point its wrapped position cw and image img (c = cw + img L), together for a hit
+  struct Point {
+    double cw[3];
+    int img[3];
+  };
+  std::vector<Point> pt_;
 
   void set_slot(int cell, int k, int i, const double *cw);
   void clear_slot(int cell, int k);
@@ -138,7 +142,7 @@ template <class F> void ShellGrid::query(const double *p, double radius, F &&f) 
   for (int h = 0; h < nh; h++) {
     // c_j + k L = cw_j + s L + pimg L  =>  k = s - img_j + pimg
     const Hit &e = hits_[h];
-    const int *ij = &img_[3 * static_cast<size_t>(e.j)];
+    const int *ij = pt_[e.j].img;
     const int k[3] = {e.s[0] - ij[0] + pimg[0], e.s[1] - ij[1] + pimg[1], e.s[2] - ij[2] + pimg[2]};
     f(e.j, k, e.d2);
   }
