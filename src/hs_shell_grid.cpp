@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <cstring>
 #if defined(__SSE2__) && !defined(HS_NO_LANES)
 #include <emmintrin.h>
 #define HS_GRID_SSE 1
@@ -193,6 +194,43 @@ void ShellGrid::insert(int i, const double *c)
 
 namespace HardSphere {
 
+// four slots (a group's x, y and z, 16-byte aligned) at once: those within the threshold of the
+// query point (bit l for slot l), from the offsets of their cell's corner from it
+#ifdef HS_GRID_SSE
+typedef __m128 V4;
+static inline V4 splat(float f)
+{
+  return _mm_set1_ps(f);
+}
+static inline int passing(const float *x, const float *y, const float *z, V4 ox, V4 oy, V4 oz,
+                          V4 thr)
+{
+  const __m128 dx = _mm_add_ps(_mm_load_ps(x), ox), dy = _mm_add_ps(_mm_load_ps(y), oy),
+               dz = _mm_add_ps(_mm_load_ps(z), oz);
+  const __m128 d2 =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+  return _mm_movemask_ps(_mm_cmple_ps(d2, thr));
+}
+#else
+typedef float V4 __attribute__((vector_size(16)));
+typedef int V4i __attribute__((vector_size(16)));
+static inline V4 splat(float f)
+{
+  return V4{f, f, f, f};
+}
+static inline int passing(const float *x, const float *y, const float *z, V4 ox, V4 oy, V4 oz,
+                          V4 thr)
+{
+  V4 gx, gy, gz;
+  std::memcpy(&gx, x, sizeof gx);
+  std::memcpy(&gy, y, sizeof gy);
+  std::memcpy(&gz, z, sizeof gz);
+  const V4 dx = gx + ox, dy = gy + oy, dz = gz + oz;
+  const V4i in = (dx * dx + dy * dy + dz * dz) <= thr;
+  return (in[0] & 1) | (in[1] & 2) | (in[2] & 4) | (in[3] & 8);
+}
+#endif
+
 // The points of a query and their cells' image shifts, gathered before any is reported (the
 // scan calls nothing, so that its pointers and offsets stay in registers).
 int ShellGrid::collect(const double *p, double radius, int *pimg) const
@@ -308,51 +346,30 @@ int ShellGrid::collect(const double *p, double radius, int *pimg) const
   const Group *groups = groups_.data();
   const int *cnt = cnt_.data();
   const int gpc = cap_ / 4;
-#ifdef HS_GRID_SSE
-  const __m128 thr4 = _mm_set1_ps(thr);
-#else
-  const v4f thr4 = {thr, thr, thr, thr};
-#endif
+  const V4 thr4 = splat(thr);
   for (int z = 0; z < span[2]; z++) {
     for (int y = 0; y < span[1]; y++) {
       const int row = (wc[2][z] * ncell_[1] + wc[1][y]) * ncell_[0], yz = y | z << 16;
-#ifdef HS_GRID_SSE
-      const __m128 oy = _mm_set1_ps(of[1][y]), oz = _mm_set1_ps(of[2][z]);
-#else
-      const v4f oy = {of[1][y], of[1][y], of[1][y], of[1][y]};
-      const v4f oz = {of[2][z], of[2][z], of[2][z], of[2][z]};
-#endif
+      const V4 oy = splat(of[1][y]), oz = splat(of[2][z]);
       for (int xx = 0; xx < span[0]; xx++) {
-        const int cell = row + wc[0][xx];
-        const int g0 = cell * gpc, m = cnt[cell];
-        // at least the first group (empty slots hold a point far away)
-        const int ng = m > 4 ? (m + 3) / 4 : 1;
-#ifdef HS_GRID_SSE
-        const __m128 ox = _mm_set1_ps(of[0][xx]);
-#else
-        const v4f ox = {of[0][xx], of[0][xx], of[0][xx], of[0][xx]};
-#endif
-        for (int q = 0; q < ng; q++) {
+        const int cell = row + wc[0][xx], g0 = cell * gpc;
+        const V4 ox = splat(of[0][xx]);
+        // the first group of every cell (empty slots hold a point far away), then the
+        // further groups of the few cells with more than four points
+        const int m = cnt[cell];
+        int q = 0;
+        do {
           const Group &G = groups[g0 + q];
-#ifdef HS_GRID_SSE
-          const __m128 dx = _mm_add_ps(reinterpret_cast<const __m128 &>(G.x), ox);
-          const __m128 dy = _mm_add_ps(reinterpret_cast<const __m128 &>(G.y), oy);
-          const __m128 dz = _mm_add_ps(reinterpret_cast<const __m128 &>(G.z), oz);
-          const __m128 d2 =
-              _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-          const int bits = _mm_movemask_ps(_mm_cmple_ps(d2, thr4));
-#else
-          const v4f dx = G.x + ox, dy = G.y + oy, dz = G.z + oz;
-          const v4i in = (dx * dx + dy * dy + dz * dz) <= thr4;
-          const int bits = (in[0] & 1) | (in[1] & 2) | (in[2] & 4) | (in[3] & 8);
-#endif
+          const int bits =
+              passing(reinterpret_cast<const float *>(&G.x), reinterpret_cast<const float *>(&G.y),
+                      reinterpret_cast<const float *>(&G.z), ox, oy, oz, thr4);
           GroupHit &r = gh[ngh];
           r.g = g0 + q;
           r.bits = bits;
           r.x = xx;
           r.yz = yz;
           ngh += bits != 0;
-        }
+        } while (4 * ++q < m);
       }
     }
   }
