@@ -427,6 +427,13 @@ class EventEngine {
   {
     const Sphere &p = sp_[i];
     const double h = t - p.t;
+    if (gabs_ == 0.0) {    // no gravity: no gravity terms (the same values)
+      for (int d = 0; d < 3; d++) {
+        xl[d] = p.x[d] + p.v[d] * h;
+        vl[d] = p.v[d];
+      }
+      return;
+    }
     const double hh = 0.5 * h * h;
     for (int d = 0; d < 3; d++) {
       xl[d] = p.x[d] + p.v[d] * h + g_[d] * hh;
