@@ -661,13 +661,9 @@ void EventEngine::collide(int i, StepStats &st)
     img = negate_image(img);
   }
   const bool sa = scripted(a), sb = scripted(b);
-  double xa[3], va[3], xb[3], vb[3], wa[3], wb[3], off[3];
+  double xa[3], va[3], xb[3], vb[3], wa[3] = {0.0, 0.0, 0.0}, wb[3] = {0.0, 0.0, 0.0}, off[3];
   state_at(a, t, xa, va);
   state_at(b, t, xb, vb);
-  for (int d = 0; d < 3; d++) {
-    wa[d] = w[3 * a + d];
-    wb[d] = w[3 * b + d];
-  }
   offset(img, off);
   const double dx[3] = {xb[0] + off[0] - xa[0], xb[1] + off[1] - xa[1], xb[2] + off[2] - xa[2]};
   const double dist = std::sqrt(dot3(dx, dx));
@@ -694,6 +690,11 @@ void EventEngine::collide(int i, StepStats &st)
     }
   }
   const bool spin = params_.spin && et != 1.0;
+  if (spin)    // the spins only when they take part
+    for (int d = 0; d < 3; d++) {
+      wa[d] = w[3 * a + d];
+      wb[d] = w[3 * b + d];
+    }
   CollisionResult res = collide_spheres(nrm, mass[a], mass[b], radius[a], radius[b], va, vb,
                                         spin ? wa : nullptr, spin ? wb : nullptr, en, et, spin);
   if (tally) {
