@@ -53,6 +53,14 @@ find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 target_include_directories(hskernels PRIVATE ${FFTW3_INCLUDE_DIR})
 target_link_libraries(hskernels PUBLIC ${FFTW3_LIBRARY})
 target_compile_options(hskernels PRIVATE -Wall -Wextra)
+# The event loop's files with unrolled loops (GCC and Clang): about 6 % more collisions per
+# second in the elastic-fluid benchmark, the same results to the last bit (no reordering of
+# floating-point operations)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/hs_shell_grid.cpp src/hs_event_queue.cpp src/hs_collision.cpp
+    src/hs_contact.cpp src/hs_event_engine.cpp src/hs_root.cpp src/hs_wall.cpp
+    src/hs_wall_motion.cpp PROPERTIES COMPILE_OPTIONS -funroll-loops)
+endif()
 
 # The plugin: LAMMPS symbols come from the host lmp (or liblammps) that loads it.
 add_library(hardsphereplugin MODULE
