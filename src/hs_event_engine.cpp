@@ -18,6 +18,12 @@
 #include <functional>
 #include <tuple>
 
+#if defined(__GNUC__)
+#define HS_PREFETCH(p) __builtin_prefetch(p)
+#else
+#define HS_PREFETCH(p) ((void) 0)
+#endif
+
 namespace HardSphere {
 
 namespace {
@@ -205,6 +211,7 @@ void EventEngine::link(int i)
       for (int q = 0; q < 3; q++) kk[q] += image[3 * j + q] - image[3 * i + q];
     const int mk[3] = {-kk[0], -kk[1], -kk[2]};
     const int pi = static_cast<int>(nb_[i].size()), pj = static_cast<int>(nb_[j].size());
+    HS_PREFETCH(&sp_[j]);    // for the predictions that follow
     nb_[i].push_back({j, pj, pack_image(kk)});
     nb_[j].push_back({i, pi, pack_image(mk)});
   });
@@ -660,6 +667,9 @@ void EventEngine::collide(int i, StepStats &st)
     std::swap(a, b);
     img = negate_image(img);
   }
+  // the neighbours of both, whose states the predictions below read, are fetched meanwhile
+  for (const Neighbour &e : nb_[a]) HS_PREFETCH(&sp_[e.j]);
+  for (const Neighbour &e : nb_[b]) HS_PREFETCH(&sp_[e.j]);
   const bool sa = scripted(a), sb = scripted(b);
   double xa[3], va[3], xb[3], vb[3], wa[3] = {0.0, 0.0, 0.0}, wb[3] = {0.0, 0.0, 0.0}, off[3];
   state_at(a, t, xa, va);
