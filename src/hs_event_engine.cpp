@@ -402,6 +402,8 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
   if (!voided(i) && nn > 0) {
     const Sphere &si = sp_[i];
     const double *len = local_ ? plen_ : len_;
+    const __m128d len0 = _mm_set1_pd(len[0]), len1 = _mm_set1_pd(len[1]),
+                  len2 = _mm_set1_pd(len[2]);
     const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
     const __m128d sign = _mm_set1_pd(-0.0);
     const __m128d gx = _mm_set1_pd(g_[0]), gy = _mm_set1_pd(g_[1]), gz = _mm_set1_pd(g_[2]);
@@ -421,9 +423,17 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       const int j0 = e0.j, j1 = e1.j;
       const Sphere &s0 = sp_[j0], &s1 = sp_[j1];
       // j's image offsets
-      double o0[3] = {0.0, 0.0, 0.0}, o1[3] = {0.0, 0.0, 0.0};
-      if (e0.img != ZERO_IMAGE) image_offset(e0.img, len, o0);
-      if (e1.img != ZERO_IMAGE) image_offset(e1.img, len, o1);
+      // (k L per dimension, without a branch: a pair across a periodic boundary is data)
+      const int64_t m0 = e0.img, m1 = e1.img;
+      const __m128d o0 = _mm_mul_pd(_mm_cvtepi32_pd(_mm_setr_epi32(image_field(m0, 0),
+                                                                   image_field(m1, 0), 0, 0)),
+                                    len0),
+                    o1 = _mm_mul_pd(_mm_cvtepi32_pd(_mm_setr_epi32(image_field(m0, 1),
+                                                                   image_field(m1, 1), 0, 0)),
+                                    len1),
+                    o2 = _mm_mul_pd(_mm_cvtepi32_pd(_mm_setr_epi32(image_field(m0, 2),
+                                                                   image_field(m1, 2), 0, 0)),
+                                    len2);
       // the neighbours' states, one per lane
       const __m128d a01 = _mm_loadu_pd(s0.x), b01 = _mm_loadu_pd(s1.x);
       const __m128d a2v0 = _mm_loadu_pd(s0.x + 2), b2v0 = _mm_loadu_pd(s1.x + 2);
@@ -463,9 +473,9 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       // dx = (x_j - x_i) + off and dv = v_j - v_i: the negation of the canonical pair's (first
       // sphere a, dx = (x_b - x_a) + off_ab) when j comes first, exactly, and so the same
       // contact time
-      const __m128d dx0 = _mm_add_pd(_mm_sub_pd(xj0, pi0), _mm_set_pd(o1[0], o0[0]));
-      const __m128d dx1 = _mm_add_pd(_mm_sub_pd(xj1, pi1), _mm_set_pd(o1[1], o0[1]));
-      const __m128d dx2 = _mm_add_pd(_mm_sub_pd(xj2, pi2), _mm_set_pd(o1[2], o0[2]));
+      const __m128d dx0 = _mm_add_pd(_mm_sub_pd(xj0, pi0), o0);
+      const __m128d dx1 = _mm_add_pd(_mm_sub_pd(xj1, pi1), o1);
+      const __m128d dx2 = _mm_add_pd(_mm_sub_pd(xj2, pi2), o2);
       const __m128d dv0 = _mm_sub_pd(vj0, ui0);
       const __m128d dv1 = _mm_sub_pd(vj1, ui1);
       const __m128d dv2 = _mm_sub_pd(vj2, ui2);

@@ -337,6 +337,10 @@ class EventEngine {
   }
   static constexpr int64_t ZERO_IMAGE = PIMG_BIAS | PIMG_BIAS << 21 | PIMG_BIAS << 42;
   // the offset of periodic image p for box lengths len (offset() with the engine's lengths)
+  static int image_field(int64_t p, int d)    // component d of a packed image vector
+  {
+    return static_cast<int>(((p >> (21 * d)) & PIMG_MASK) - PIMG_BIAS);
+  }
   static void image_offset(int64_t p, const double *len, double *off)
   {
     int k[3];
