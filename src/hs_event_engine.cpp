@@ -178,10 +178,6 @@ void EventEngine::update_key(int i)
 
 void EventEngine::offset(int64_t img, double *off) const
 {
-  if (img == ZERO_IMAGE) {
-    off[0] = off[1] = off[2] = 0.0;
-    return;
-  }
   image_offset(img, local_ ? plen_ : len_, off);
 }
 

@@ -343,9 +343,8 @@ class EventEngine {
   }
   static void image_offset(int64_t p, const double *len, double *off)
   {
-    int k[3];
-    unpack_image(p, k);
-    for (int d = 0; d < 3; d++) off[d] = k[d] ? k[d] * len[d] : 0.0;
+    // without a branch (0 L = 0 for the zero image): a pair across a boundary is data
+    for (int d = 0; d < 3; d++) off[d] = image_field(p, d) * len[d];
   }
   static int64_t negate_image(int64_t p)
   {
