@@ -3,6 +3,7 @@
 // periodic, one core, dt = 0.1 (about 0.35 collisions per sphere per step).
 // Usage: bash bench/kernel.sh engine_shell [margins...]   Not a test.
 
+#include "elastic_gas.h"
 #include "hs_event_engine.h"
 
 #include <chrono>
@@ -16,34 +17,8 @@ using namespace HardSphere;
 
 static void run(double shell)
 {
-  const double eta = 0.25, rho = 6.0 * eta / M_PI, a = std::cbrt(4.0 / rho);
-  const int nc = 10, n = 4 * nc * nc * nc;
   EventEngine e;
-  e.resize(n);
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> gauss;
-  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  int m = 0;
-  for (int i = 0; i < nc; i++)
-    for (int j = 0; j < nc; j++)
-      for (int k = 0; k < nc; k++)
-        for (int q = 0; q < 4; q++, m++) {
-          const int c[3] = {i, j, k};
-          for (int d = 0; d < 3; d++) {
-            e.x[3 * m + d] = (c[d] + basis[q][d]) * a;
-            e.v[3 * m + d] = gauss(rng);
-          }
-          e.radius[m] = 0.5;
-          e.mass[m] = 1.0;
-          e.type[m] = 1;
-        }
-  const double lo[3] = {0, 0, 0}, hi[3] = {nc * a, nc * a, nc * a};
-  const bool per[3] = {true, true, true};
-  e.set_box(lo, hi, per);
-  EngineParams p;
-  p.shell = shell;
-  p.spin = false;
-  e.set_params(p);
+  elastic_gas(e, shell);
   const double dt = 0.1;
   double t = 0.0;
   for (int s = 0; s < 20; s++, t += dt) e.step(dt, nullptr, t);    // melt the lattice
