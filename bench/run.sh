@@ -30,7 +30,7 @@ rate() {
     echo "| dt (sigma sqrt(m/kT)) | collisions per sphere per step | collisions | seconds | collisions/s |"
     echo "|---|---|---|---|---|"
   fi
-  for dt in ${DTS:-0.01 0.02 0.05 0.1 0.2 0.3 0.5}; do
+  for dt in ${DTS:-0.01 0.02 0.05 0.1 0.2 0.3 0.5 1 2}; do
     lines="" bases=""
     for r in $(seq "${REPEAT:-3}"); do
       lines+=$(rate "$HARDSPHERE_BUILD" "$dt")$'\n'
