@@ -12,7 +12,10 @@
 // outside the grid in a non-periodic dimension are filed in the edge cells (correct, only
 // slower); when a cell overflows a block of 32 while points lie outside or the grid is coarser
 // than needed in a non-periodic dimension (spheres gathered in a corner of a large box: a
-// collapsing cloud), the grid is laid anew over the points.
+// collapsing cloud), the grid is laid anew over the points. A query tests each cell's points
+// first in single precision, four at once (relative to the cell's corner, with a margin for
+// round-off that keeps every point within the radius), then the few that pass exactly, in
+// double precision: the hits are those of an exact search, in a deterministic order.
 
 #ifndef HS_SHELL_GRID_H
 #define HS_SHELL_GRID_H
