@@ -443,28 +443,23 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       // both at the later anchor T: x + v h + g h^2 / 2 (h = 0 for the later one)
       const __m128d T = _mm_max_pd(tj, ti);
       const __m128d hi = _mm_sub_pd(T, ti), hj = _mm_sub_pd(T, tj);
-      __m128d pi0 = _mm_add_pd(xi0, _mm_mul_pd(vi0, hi));
-      __m128d pi1 = _mm_add_pd(xi1, _mm_mul_pd(vi1, hi));
-      __m128d pi2 = _mm_add_pd(xi2, _mm_mul_pd(vi2, hi));
-      __m128d ui0 = vi0, ui1 = vi1, ui2 = vi2;
-      xj0 = _mm_add_pd(xj0, _mm_mul_pd(vj0, hj));
-      xj1 = _mm_add_pd(xj1, _mm_mul_pd(vj1, hj));
-      xj2 = _mm_add_pd(xj2, _mm_mul_pd(vj2, hj));
+      // a += b f per component
+      const auto add_scaled = [](__m128d &a0, __m128d &a1, __m128d &a2, __m128d b0, __m128d b1,
+                                 __m128d b2, __m128d f) {
+        a0 = _mm_add_pd(a0, _mm_mul_pd(b0, f));
+        a1 = _mm_add_pd(a1, _mm_mul_pd(b1, f));
+        a2 = _mm_add_pd(a2, _mm_mul_pd(b2, f));
+      };
+      __m128d pi0 = xi0, pi1 = xi1, pi2 = xi2, ui0 = vi0, ui1 = vi1, ui2 = vi2;
+      add_scaled(pi0, pi1, pi2, vi0, vi1, vi2, hi);
+      add_scaled(xj0, xj1, xj2, vj0, vj1, vj2, hj);
       if (GRAVITY) {
         const __m128d hhi = _mm_mul_pd(_mm_mul_pd(half, hi), hi);
         const __m128d hhj = _mm_mul_pd(_mm_mul_pd(half, hj), hj);
-        pi0 = _mm_add_pd(pi0, _mm_mul_pd(gx, hhi));
-        pi1 = _mm_add_pd(pi1, _mm_mul_pd(gy, hhi));
-        pi2 = _mm_add_pd(pi2, _mm_mul_pd(gz, hhi));
-        ui0 = _mm_add_pd(vi0, _mm_mul_pd(gx, hi));
-        ui1 = _mm_add_pd(vi1, _mm_mul_pd(gy, hi));
-        ui2 = _mm_add_pd(vi2, _mm_mul_pd(gz, hi));
-        xj0 = _mm_add_pd(xj0, _mm_mul_pd(gx, hhj));
-        xj1 = _mm_add_pd(xj1, _mm_mul_pd(gy, hhj));
-        xj2 = _mm_add_pd(xj2, _mm_mul_pd(gz, hhj));
-        vj0 = _mm_add_pd(vj0, _mm_mul_pd(gx, hj));
-        vj1 = _mm_add_pd(vj1, _mm_mul_pd(gy, hj));
-        vj2 = _mm_add_pd(vj2, _mm_mul_pd(gz, hj));
+        add_scaled(pi0, pi1, pi2, gx, gy, gz, hhi);
+        add_scaled(ui0, ui1, ui2, gx, gy, gz, hi);
+        add_scaled(xj0, xj1, xj2, gx, gy, gz, hhj);
+        add_scaled(vj0, vj1, vj2, gx, gy, gz, hj);
       }
       // dx = (x_j - x_i) + off and dv = v_j - v_i: the negation of the canonical pair's (first
       // sphere a, dx = (x_b - x_a) + off_ab) when j comes first, exactly, and so the same
