@@ -420,16 +420,12 @@ void EventEngine::predict_pairs_lanes(int i, double t, int skip, int64_t skip_im
       const Sphere &s0 = sp_[j0], &s1 = sp_[j1];
       // j's image offsets
       // (k L per dimension, without a branch: a pair across a periodic boundary is data)
-      const int64_t m0 = e0.img, m1 = e1.img;
-      const __m128d o0 = _mm_mul_pd(_mm_cvtepi32_pd(_mm_setr_epi32(image_field(m0, 0),
-                                                                   image_field(m1, 0), 0, 0)),
-                                    len0),
-                    o1 = _mm_mul_pd(_mm_cvtepi32_pd(_mm_setr_epi32(image_field(m0, 1),
-                                                                   image_field(m1, 1), 0, 0)),
-                                    len1),
-                    o2 = _mm_mul_pd(_mm_cvtepi32_pd(_mm_setr_epi32(image_field(m0, 2),
-                                                                   image_field(m1, 2), 0, 0)),
-                                    len2);
+      const auto lane_offset = [&](int d, __m128d l) {
+        return _mm_mul_pd(
+            _mm_cvtepi32_pd(_mm_setr_epi32(image_field(e0.img, d), image_field(e1.img, d), 0, 0)),
+            l);
+      };
+      const __m128d o0 = lane_offset(0, len0), o1 = lane_offset(1, len1), o2 = lane_offset(2, len2);
       // the neighbours' states, one per lane
       const __m128d a01 = _mm_loadu_pd(s0.x), b01 = _mm_loadu_pd(s1.x);
       const __m128d a2v0 = _mm_loadu_pd(s0.x + 2), b2v0 = _mm_loadu_pd(s1.x + 2);

@@ -329,18 +329,16 @@ class EventEngine {
   {
     return (k[0] + PIMG_BIAS) | (k[1] + PIMG_BIAS) << 21 | (k[2] + PIMG_BIAS) << 42;
   }
-  static void unpack_image(int64_t p, int *k)
-  {
-    k[0] = static_cast<int>((p & PIMG_MASK) - PIMG_BIAS);
-    k[1] = static_cast<int>(((p >> 21) & PIMG_MASK) - PIMG_BIAS);
-    k[2] = static_cast<int>(((p >> 42) & PIMG_MASK) - PIMG_BIAS);
-  }
-  static constexpr int64_t ZERO_IMAGE = PIMG_BIAS | PIMG_BIAS << 21 | PIMG_BIAS << 42;
-  // the offset of periodic image p for box lengths len (offset() with the engine's lengths)
   static int image_field(int64_t p, int d)    // component d of a packed image vector
   {
     return static_cast<int>(((p >> (21 * d)) & PIMG_MASK) - PIMG_BIAS);
   }
+  static void unpack_image(int64_t p, int *k)
+  {
+    for (int d = 0; d < 3; d++) k[d] = image_field(p, d);
+  }
+  static constexpr int64_t ZERO_IMAGE = PIMG_BIAS | PIMG_BIAS << 21 | PIMG_BIAS << 42;
+  // the offset of periodic image p for box lengths len (offset() with the engine's lengths)
   static void image_offset(int64_t p, const double *len, double *off)
   {
     // without a branch (0 L = 0 for the zero image): a pair across a boundary is data

@@ -174,17 +174,10 @@ void ShellGrid::insert(int i, const double *c)
     const std::vector<int> count(cnt_);
     const int ocap = cap_;
     blocks(static_cast<long>(count.size()), 2 * ocap);
+    // each cell's old groups (empty slots stay empty) at the start of its new block
     for (size_t q = 0; q < count.size(); q++) {
       cnt_[q] = count[q];
-      for (int k = 0; k < count[q]; k++) {
-        const Group &og = old[q * (ocap / 4) + k / 4];
-        Group &ng = groups_[q * (cap_ / 4) + k / 4];
-        const int l = k % 4;
-        ng.x[l] = og.x[l];
-        ng.y[l] = og.y[l];
-        ng.z[l] = og.z[l];
-        ng.j[l] = og.j[l];
-      }
+      std::copy_n(&old[q * (ocap / 4)], ocap / 4, &groups_[q * (cap_ / 4)]);
     }
   }
   set_slot(cell, cnt_[cell]++, i, cw);
