@@ -105,6 +105,9 @@ void FixMSDOrigins::end_of_step()
 // gather unwrapped positions of the group by atom ID onto rank 0
 void FixMSDOrigins::sample()
 {
+  // one sample per time step: under rerun, setup() and end_of_step() both see the first frame
+  if (update->ntimestep == last_sample_step) return;
+  last_sample_step = update->ntimestep;
   const bigint count = group->count(igroup);
   if (nsample_atoms >= 0 && count != nsample_atoms)
     error->all(FLERR, "Fix msd/origins: the group changed from {} to {} atoms", nsample_atoms,
@@ -181,6 +184,32 @@ void FixMSDOrigins::post_run()
 {
   analyse();
   write_file();
+  report_peak();
+}
+
+// t* at the end of each run: the lag of alpha2's peak over lags 1 .. a third of the samples,
+// only when it is an interior maximum; otherwise said as such (no endpoint is taken for it)
+void FixMSDOrigins::report_peak()
+{
+  if (comm->me != 0 || nframes < 4) return;
+  HardSphere::MsdResult r;
+  for (size_t q = 0; q + NCOLS <= result.size(); q += NCOLS) {
+    r.lag.push_back(static_cast<int>(result[q]));
+    r.msd.push_back(result[q + 2]);
+    r.m4.push_back(result[q + 3]);
+    r.alpha2.push_back(result[q + 4]);
+  }
+  const int hi = std::max(2, nframes / 3);
+  const int k = HardSphere::alpha2_peak(r, 1, hi);
+  if (k >= 0)
+    utils::logmesg(lmp, "Fix msd/origins {}: alpha2 peaks at lag {} samples (time {:.6g}), "
+                   "alpha2 = {:.6g}\n",
+                   id, r.lag[k], result[NCOLS * k + 1], r.alpha2[k]);
+  else
+    utils::logmesg(lmp,
+                   "Fix msd/origins {}: alpha2 has no interior maximum over lags 1 .. {} "
+                   "samples (it falls or rises throughout): no t*\n",
+                   id, hi);
 }
 
 /* ----------------------------------------------------------------------

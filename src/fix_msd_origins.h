@@ -32,6 +32,8 @@ class FixMSDOrigins : public Fix {
   double memory_usage() override;
 
  protected:
+  bigint last_sample_step = -1;    // the time step of the last sample
+  void report_peak();
   int nframes_max, dim, axis, per_decade;
   bool all_lags;
   std::string file;

@@ -32,7 +32,10 @@
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "output.h"
 #include "pair_hardsphere.h"
+#include "pair_hybrid.h"
+#include "thermo.h"
 #include "update.h"
 
 #include "hs_event_engine.h"
@@ -189,6 +192,12 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
 
   time_integrate = 1;
   dynamic_group_allow = 0;
+  // the potential energy of the uniform 'gravity' keyword, in thermo's pe and etotal (as fix
+  // gravity/tree's; fix_modify energy no leaves it out)
+  scalar_flag = 1;
+  extscalar = 1;
+  energy_global_flag = 1;
+  thermo_energy = 1;
   vector_flag = 1;
   size_vector = 13;
   global_freq = 1;
@@ -203,6 +212,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
 
   for (double &s : step_stats) s = 0.0;
   for (double &s : totals) s = 0.0;
+  for (double &s : virial) s = 0.0;    // thermo may read it before the first step sets it
 
   FixNVEHardsphere::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -240,7 +250,11 @@ void FixNVEHardsphere::init()
     error->all(FLERR,
                "Fix nve/hardsphere requires pair_style hardsphere for its collision "
                "coefficients");
+  check_hybrid();
+  // LAMMPS's uniform fix gravity (and its accelerated variants), not this package's
+  // self-gravity between the spheres (gravity/tree), which the keyword adds to
   for (auto &ifix : modify->get_fix_by_style("^gravity")) {
+    if (utils::strmatch(ifix->style, "^gravity/tree")) continue;
     if (gravity[0] != 0.0 || gravity[1] != 0.0 || gravity[2] != 0.0)
       error->all(FLERR,
                  "Fix nve/hardsphere gravity keyword and fix {} ({}) would count gravity "
@@ -249,10 +263,20 @@ void FixNVEHardsphere::init()
   }
   if (domain->dimension == 2 && gravity[2] != 0.0)
     error->all(FLERR, "Fix nve/hardsphere gravity must have no z component in 2d");
+  if (!(update->dt > 0.0))
+    error->all(FLERR,
+               "Fix nve/hardsphere needs a positive time step (timestep = {}): collisions are "
+               "predicted forward in time",
+               update->dt);
+  check_integrators();
+  check_sizes();
 
+  // spins from the pair table here; setup() adds the walls (they join in their own init())
   spin = pair->table().any_rough();
   if (spin && !atom->omega_flag)
-    error->all(FLERR, "Fix nve/hardsphere needs atom attribute omega when some e_t != 1");
+    error->all(FLERR,
+               "Fix nve/hardsphere needs atom attribute omega when some pair e_t != 1 "
+               "(use atom_style sphere)");
 
   HardSphere::EngineParams p;
   p.vmin = vmin;
@@ -302,8 +326,141 @@ void FixNVEHardsphere::init()
   }
 }
 
+namespace {
+// The type-pair map of a pair_style hybrid (protected there), through a member pointer
+struct HybridMap : PairHybrid {
+  static int count(PairHybrid *p, int i, int j)
+  {
+    int **PairHybrid::*nmap = &HybridMap::nmap;
+    return (p->*nmap)[i][j];
+  }
+};
+}    // namespace
+
+// Under pair_style hybrid the type pairs of other sub-styles meet through those styles' forces
+// only (pair_hardsphere's init_one() marks the pairs it owns). A pair that hardsphere shares
+// with another style (hybrid/overlay, hybrid/scaled) cannot work: an impulsive collision and a
+// contact force on the same contact.
+void FixNVEHardsphere::check_hybrid()
+{
+  auto *hybrid = dynamic_cast<PairHybrid *>(force->pair);
+  if (!hybrid) return;
+  const auto &t = pair->table();
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (t.collides(i, j) && HybridMap::count(hybrid, i, j) > 1)
+        error->all(FLERR,
+                   "Fix nve/hardsphere: pair_style {} gives type pair {} {} to hardsphere and to "
+                   "another style; a pair must either collide as hard spheres or feel forces, "
+                   "not both (use pair_style hybrid, one style per pair)",
+                   force->pair_style, i, j);
+}
+
+// No other fix may integrate this fix's atoms (they would move through each other), and the
+// engine holds all the group's spheres: a second fix nve/hardsphere would not see this one's.
+void FixNVEHardsphere::check_integrators()
+{
+  for (auto &ifix : modify->get_fix_list()) {
+    if (ifix == this || !ifix->time_integrate) continue;
+    if (utils::strmatch(ifix->style, "^nve/hardsphere"))
+      error->all(FLERR,
+                 "Fix nve/hardsphere {}: fix {} is a second fix nve/hardsphere; use one for all "
+                 "the spheres (their collisions are resolved in one event loop)",
+                 id, ifix->id);
+    bigint both = 0, nboth = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((atom->mask[i] & groupbit) && (atom->mask[i] & ifix->groupbit)) both++;
+    MPI_Allreduce(&both, &nboth, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    if (nboth > 0)
+      error->all(FLERR,
+                 "Fix nve/hardsphere {}: {} of its atoms are also integrated by fix {} ({}); an "
+                 "atom may have only one integrator",
+                 id, nboth, ifix->id, ifix->style);
+  }
+}
+
+// Sizes against the box and the neighbor settings: a sphere wider than a periodic box would
+// overlap its own image; a skin or ghost cutoff far larger than the spheres makes LAMMPS build
+// huge neighbor bins and ghost layers (a slow or seemingly hung set-up).
+void FixNVEHardsphere::check_sizes()
+{
+  double rmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) rmax = std::max(rmax, atom->radius[i]);
+  double all;
+  MPI_Allreduce(&rmax, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+  rmax = all;
+  for (int d = 0; d < domain->dimension; d++)
+    if (domain->periodicity[d] && 2.0 * rmax > domain->prd[d])
+      error->all(FLERR,
+                 "Fix nve/hardsphere {}: the largest sphere (diameter {:.6g}) is wider than the "
+                 "periodic box in {} ({:.6g}): it would overlap its own image",
+                 id, 2.0 * rmax, "xyz"[d], domain -> prd[d]);
+  if (rmax > 0.0 && comm->me == 0) {
+    const double dmax = 2.0 * rmax;
+    if (neighbor->skin > 20.0 * dmax)
+      error->warning(FLERR,
+                     "Fix nve/hardsphere {}: the neighbor skin {:.6g} is {:.3g} times the largest "
+                     "sphere diameter {:.6g}; LAMMPS's bins and ghost layers will be very large "
+                     "(slow set-up): use for example 'neighbor {:.3g} bin'",
+                     id, neighbor->skin, neighbor->skin / dmax, dmax, 0.5 * dmax);
+    if (comm->cutghostuser > 20.0 * dmax + neighbor->skin)
+      error->warning(FLERR,
+                     "Fix nve/hardsphere {}: the ghost cutoff {:.6g} (comm_modify cutoff) is "
+                     "{:.3g} times the largest sphere diameter {:.6g}: ghost layers will be "
+                     "very large (slow set-up)",
+                     id, comm->cutghostuser, comm->cutghostuser / dmax, dmax);
+  }
+}
+
+// A sphere beyond a fixed ('f') boundary of the box after a drift (a wall moved it out, or
+// nothing held it in): said here, with the atom and where, instead of LAMMPS's later "Lost
+// atoms" (unless thermo_modify lost says otherwise).
+void FixNVEHardsphere::check_containment()
+{
+  if (!any_fixed_bound || output->thermo->lostflag != Thermo::ERROR) return;
+  double **x = atom->x;
+  const int dims = domain->dimension;
+  tagint worst = 0;
+  int wdim = 0;
+  for (int i = 0; i < atom->nlocal && worst == 0; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    for (int d = 0; d < dims; d++)
+      if ((domain->boundary[d][0] == 1 && x[i][d] < domain->boxlo[d]) ||
+          (domain->boundary[d][1] == 1 && x[i][d] >= domain->boxhi[d])) {
+        worst = atom->tag[i];
+        wdim = d;
+        break;
+      }
+  }
+  tagint first = worst > 0 ? worst : MAXTAGINT;
+  tagint all = first;
+  MPI_Allreduce(&first, &all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (all == MAXTAGINT) return;
+  double where[4] = {0.0, 0.0, 0.0, 0.0}, w[4];
+  if (worst == all)
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->tag[i] == all) {
+        for (int d = 0; d < 3; d++) where[d] = x[i][d];
+        where[3] = wdim;
+      }
+  MPI_Allreduce(where, w, 4, MPI_DOUBLE, MPI_SUM, world);
+  const int d = static_cast<int>(w[3]);
+  error->all(FLERR,
+             "Fix nve/hardsphere {}: atom {} left the box through its fixed {} boundary at step "
+             "{} (at {:.6g} {:.6g} {:.6g}; the box is {:.6g} to {:.6g} in {}): a moving wall took "
+             "it beyond the box, or nothing holds it in (a wall, or boundary s or m)",
+             id, all, "xyz"[d], update -> ntimestep, w[0], w[1], w[2], domain -> boxlo[d],
+             domain -> boxhi[d], "xyz"[d]);
+}
+
 void FixNVEHardsphere::reset_dt()
 {
+  if (!(update->dt > 0.0))
+    error->all(FLERR,
+               "Fix nve/hardsphere needs a positive time step (timestep = {}): collisions are "
+               "predicted forward in time",
+               update->dt);
   engine->invalidate();
   epoch_reset = true;
   dtv = update->dt;
@@ -316,9 +473,30 @@ double FixNVEHardsphere::current_time() const
   return update->atime + (update->ntimestep - update->atimestep) * update->dt;
 }
 
-void FixNVEHardsphere::setup(int /*vflag*/)
+void FixNVEHardsphere::setup(int vflag)
 {
   engine_synced = false;
+  // no collision before the first step: a zero collisional virial at step 0
+  v_init(vflag);
+  for (double &s : virial) s = 0.0;
+  // spins follow from every source of rough contacts: the pairs and the walls, which have
+  // joined by now
+  bool rough = pair->table().any_rough();
+  for (size_t k = 0; k < sources.size(); k++)
+    if (sources[k]->rough()) {
+      if (!atom->omega_flag)
+        error->all(FLERR,
+                   "Fix nve/hardsphere needs atom attribute omega: wall {} has e_t != 1 (use "
+                   "atom_style sphere)",
+                   source_names[k]);
+      rough = true;
+    }
+  if (rough != spin) {
+    spin = rough;
+    HardSphere::EngineParams p = engine->params();
+    p.spin = spin;
+    engine->set_params(p);
+  }
   // each run starts its predictions afresh (so that a run continued from a restart file
   // repeats the uninterrupted one exactly)
   engine->invalidate();
@@ -337,6 +515,11 @@ void FixNVEHardsphere::setup(int /*vflag*/)
     check_reach(true);
   }
   check_overlaps();
+  const auto adapts = modify->get_fix_by_style("^adapt");
+  adapt_id = adapts.empty() ? std::string() : std::string(adapts[0]->id);
+  any_fixed_bound = false;
+  for (int d = 0; d < domain->dimension; d++)
+    if (domain->boundary[d][0] == 1 || domain->boundary[d][1] == 1) any_fixed_bound = true;
   // nothing but this pair style (which adds no force between events) and no fix that adds
   // forces: every force and torque is zero, and the kicks are skipped (they would change
   // nothing)
@@ -642,9 +825,24 @@ void FixNVEHardsphere::gather_local()
     if (fresh) {
       a[0] = tnow;
       for (int d = 0; d < 3; d++) {
-        a[1 + d] = x[i][d];
+        // a fresh anchor lies in the periodic box, wrapped as LAMMPS wraps atoms (and as the
+        // replicated engine wraps its positions when it starts afresh: one rank then gives the
+        // same bits in both modes); the wrap goes into the atom's image
+        double c = x[i][d], k = 0.0;
+        if (domain->periodicity[d]) {
+          if (c < domain->boxlo[d]) {
+            c += domain->prd[d];
+            k = -1.0;
+          }
+          if (c >= domain->boxhi[d]) {
+            c -= domain->prd[d];
+            c = std::max(c, domain->boxlo[d]);
+            k = 1.0;
+          }
+        }
+        a[1 + d] = c;
         a[4 + d] = v[i][d];
-        a[13 + d] = 0.0;
+        a[13 + d] = -k;
       }
     }
     double *f = fwd[i];
@@ -1013,11 +1211,7 @@ void FixNVEHardsphere::domain_step(HardSphere::StepStats &st)
     st = engine->step(dtv, gdrift, t0);
     int ab = st.aborted ? 1 : 0, aball = 0;
     MPI_Allreduce(&ab, &aball, 1, MPI_INT, MPI_MAX, world);
-    if (aball)
-      error->all(FLERR,
-                 "Fix nve/hardsphere: more than {:.0f} events on a rank in one step at step {}: "
-                 "reduce the time step or raise vmin/tc",
-                 engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep);
+    if (aball) abort_step(st);
     if (!uses_ghosts()) break;    // nothing to agree on
     exchange_histories();
     // (a collision with a ghost that its owner did not see is a disagreement too)
@@ -1078,9 +1272,14 @@ void FixNVEHardsphere::check_reach(bool at_setup)
                need + neighbor->skin);
 }
 
-void FixNVEHardsphere::check_overlaps()
+// At setup (overlap error, warn or ignore), and during a run while fix adapt changes sizes
+// (mid_run: a warning, at most NWARN_MAX in a run, naming the pairs; approaching overlapping
+// pairs then collide at once and receding ones separate).
+void FixNVEHardsphere::check_overlaps(bool mid_run)
 {
   if (overlap_mode == OVERLAP_IGNORE) return;
+  if (mid_run && nwarn >= NWARN_MAX) return;
+  const int mode = mid_run ? OVERLAP_WARN : overlap_mode;
   const bool dom = parallel_mode == DOMAIN;
   if (dom)
     gather_local();
@@ -1099,7 +1298,8 @@ void FixNVEHardsphere::check_overlaps()
     int f = found ? 1 : 0, any = f;
     if (dom) MPI_Allreduce(&f, &any, 1, MPI_INT, MPI_MAX, world);
     if (!any) return;
-    if (overlap_mode == OVERLAP_ERROR) {
+    if (mid_run) nwarn++;
+    if (mode == OVERLAP_ERROR) {
       if (dom) {
         if (found) error->warning(FLERR, msg);
         error->all(FLERR, "Fix nve/hardsphere found overlaps at step {} (see the warnings)",
@@ -1135,8 +1335,13 @@ void FixNVEHardsphere::check_overlaps()
                        tag(o.i), pos(o.i, 0), pos(o.i, 1), pos(o.i, 2), tag(o.j), pos(o.j, 0),
                        pos(o.j, 1), pos(o.j, 2), o.depth);
   if (ov.size() >= 5) msg += " (first 5 shown)";
-  msg += " Use 'overlap warn' or 'overlap ignore' to let approaching overlapping pairs collide "
-         "at once and receding ones separate";
+  if (mid_run)
+    msg += fmt::format(" after fix {} changed the sizes: approaching overlapping pairs collide at "
+                       "once and receding ones separate{}",
+                       adapt_id, nwarn + 1 >= NWARN_MAX ? "; further warnings suppressed" : "");
+  else
+    msg += " Use 'overlap warn' or 'overlap ignore' to let approaching overlapping pairs collide "
+           "at once and receding ones separate";
   report(msg, !ov.empty());
 }
 
@@ -1169,8 +1374,49 @@ void FixNVEHardsphere::kick()
   }
 }
 
+// The engine stopped on its hard limit of events in one step: say where, and how far the
+// fastest sphere travels in a step (in its own diameters), which is what usually causes it.
+void FixNVEHardsphere::abort_step(const HardSphere::StepStats &st)
+{
+  const int s = st.max_events_index;
+  double fast[2] = {0.0, 0.0}, all[2];    // travel in diameters, atom ID
+  for (int k = 0; k < engine->n; k++) {
+    if (parallel_mode == DOMAIN && !engine->owned[k]) continue;
+    const double *vk = &engine->v[3 * k];
+    const double travel = std::sqrt(vk[0] * vk[0] + vk[1] * vk[1] + vk[2] * vk[2]) * dtv /
+        std::max(2.0 * engine->radius[k], 1e-300);
+    if (travel > fast[0]) {
+      fast[0] = travel;
+      fast[1] = static_cast<double>(parallel_mode == DOMAIN ? engine->tag[k] : engine_tags[k]);
+    }
+  }
+  // the fastest on any rank (domain mode); replicated ranks agree already
+  struct {
+    double v;
+    int rank;
+  } in = {fast[0], comm->me}, out;
+  MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  all[0] = out.v;
+  all[1] = fast[1];
+  MPI_Bcast(&all[1], 1, MPI_DOUBLE, out.rank, world);
+  std::string where;
+  if (s >= 0 && parallel_mode != DOMAIN)
+    where = fmt::format(" (the busiest sphere, atom {} near {:.6g} {:.6g} {:.6g}, had {} events)",
+                        engine_tags[s], engine->x[3 * s], engine->x[3 * s + 1],
+                        engine->x[3 * s + 2], engine->events[s]);
+  error->all(FLERR,
+             "Fix nve/hardsphere: more than {:.0f} events {}in one step at step {}{}; the fastest "
+             "sphere, atom {:.0f}, travels {:.3g} of its diameters in a step: reduce the time "
+             "step{}",
+             engine->params().max_events_factor * (engine->n + 100.0),
+             parallel_mode == DOMAIN ? "on a rank " : "", update->ntimestep, where, all[1], all[0],
+             all[0] > 1.0 ? "" : ", or raise vmin/tc (a dense inelastic bed)");
+}
+
 void FixNVEHardsphere::initial_integrate(int vflag)
 {
+  // sizes changed by fix adapt: pairs grown into each other are named at once
+  if (!adapt_id.empty()) check_overlaps(true);
   kick();
 
   HardSphere::StepStats st;
@@ -1185,16 +1431,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
     gather(engine_synced);
     // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
     st = engine->step(dtv, gdrift, current_time() - dtv);
-    if (st.aborted) {
-      const int s = st.max_events_index;
-      error->all(FLERR,
-                 "Fix nve/hardsphere: more than {:.0f} events in one step at step {} "
-                 "(sphere at {:.6g} {:.6g} {:.6g} had {} events): reduce the time step or raise "
-                 "vmin/tc",
-                 engine->params().max_events_factor * (engine->n + 100.0), update->ntimestep,
-                 s >= 0 ? engine->x[3 * s] : 0.0, s >= 0 ? engine->x[3 * s + 1] : 0.0,
-                 s >= 0 ? engine->x[3 * s + 2] : 0.0, s >= 0 ? engine->events[s] : 0);
-    }
+    if (st.aborted) abort_step(st);
     scatter();
     engine_synced = true;
   }
@@ -1224,6 +1461,8 @@ void FixNVEHardsphere::initial_integrate(int vflag)
                    st.cap_hits, update->ntimestep, maxevents, st.max_events, where,
                    nwarn == NWARN_MAX ? "; further warnings suppressed" : "");
   }
+
+  check_containment();
 
   // collisional virial: impulses averaged over the step (force = impulse / dt)
   v_init(vflag);
@@ -1295,6 +1534,29 @@ void FixNVEHardsphere::restore_positions()
    11 rounds of the last step (parallel domain), 12 most rounds of one step, 13 bytes this fix
    sent to other ranks (and itself) in the last step, all ranks together
 ------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   potential energy of the uniform acceleration of the 'gravity' keyword, -sum m g . x over the
+   group (unwrapped positions); zero without the keyword
+------------------------------------------------------------------------- */
+
+double FixNVEHardsphere::compute_scalar()
+{
+  if (gravity[0] == 0.0 && gravity[1] == 0.0 && gravity[2] == 0.0) return 0.0;
+  double **x = atom->x, *rmass = atom->rmass;
+  int *mask = atom->mask;
+  imageint *image = atom->image;
+  double pe = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) {
+      double xu[3];
+      domain->unmap(x[i], image[i], xu);
+      pe -= rmass[i] * (gravity[0] * xu[0] + gravity[1] * xu[1] + gravity[2] * xu[2]);
+    }
+  double all = 0.0;
+  MPI_Allreduce(&pe, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all * force->mvv2e;
+}
 
 double FixNVEHardsphere::compute_vector(int n)
 {

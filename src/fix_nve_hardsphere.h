@@ -38,6 +38,7 @@ class FixNVEHardsphere : public Fix {
   void pre_neighbor() override;
   void final_integrate() override;
   void reset_dt() override;
+  double compute_scalar() override;
   double compute_vector(int) override;
 
   void write_restart(FILE *) override;
@@ -112,6 +113,7 @@ class FixNVEHardsphere : public Fix {
   std::vector<tagint> owned_tags;           // sorted
   bool forces_zero = false;                 // no style adds forces: no kicks
   bool outside_still = false;               // no other fix moves atoms between steps (see setup())
+  bool any_fixed_bound = false;             // the box has a fixed ('f') boundary
   std::vector<double> xs0;                  // positions at the start of the step
   std::vector<tagint> engine_sig;           // the engine's spheres at the last step
   std::vector<std::vector<double>> auth;    // per ghost atom: its owner's history (packed)
@@ -132,6 +134,11 @@ class FixNVEHardsphere : public Fix {
   std::vector<double> sendbuf, recvbuf;
 
   void kick();
+  void check_integrators();
+  void abort_step(const HardSphere::StepStats &);
+  void check_hybrid();
+  void check_sizes();
+  void check_containment();
   void gather_local();
   void exchange_histories();
   double first_disagreement(double conflict);
@@ -154,7 +161,8 @@ class FixNVEHardsphere : public Fix {
   std::vector<int> atom_of_slot;    // one rank: the local index of each engine sphere
   int gathered_nlocal = -1;         // nlocal at the last one-rank gather
   void scatter();
-  void check_overlaps();
+  void check_overlaps(bool mid_run = false);
+  std::string adapt_id;    // a fix adapt that may change sizes during the run
   double current_time() const;
 };
 

@@ -147,6 +147,9 @@ void FixStrings::end_of_step()
 
 void FixStrings::sample()
 {
+  // one sample per time step: under rerun, setup() and end_of_step() both see the first frame
+  if (update->ntimestep == last_sample_step) return;
+  last_sample_step = update->ntimestep;
   // unwrapped positions by atom ID on every rank
   const int nlocal = atom->nlocal;
   std::vector<tagint> t;

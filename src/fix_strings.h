@@ -38,6 +38,7 @@ class FixStrings : public Fix {
   double memory_usage() override;
 
  protected:
+  bigint last_sample_step = -1;    // the time step of the last sample
   int lag, dim, axis;
   double rstar, fraction, delta;
   double *string_id;                        // per atom: string number + 1, 0 if not mobile

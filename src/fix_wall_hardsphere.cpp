@@ -176,6 +176,7 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
   // motion and options
   bool translate = false, oscillate = false, has_stop = false, has_start = false;
   double stop_value = 0.0, rotate = 0.0, start = 0.0;
+  int start_arg = -1;
   bool stop_is_time = true;
   while (iarg < narg) {
     const std::string kw = arg[iarg];
@@ -228,7 +229,10 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
     } else if (kw == "start") {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " start", error);
       start = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!std::isfinite(start))
+        error->all(FLERR, iarg + 1, "Fix wall/hardsphere start = {} must be a finite time", start);
       has_start = true;
+      start_arg = iarg + 1;
       iarg += 2;
     } else if (kw == "rest") {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " rest", error);
@@ -267,6 +271,14 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
     wall->motion.kind = WallMotion::OSCILLATE;
   for (auto &s : wall->surfaces) s.spin = rotate;
   wall->origin = has_start ? start : current_time();
+  // the phase omega (t - start) of an oscillation must keep its precision (1e-7 rad and
+  // better): a start far from now leaves the wall's position to round-off
+  if (oscillate && std::fabs(wall->motion.omega * (current_time() - wall->origin)) > 1e9)
+    error->all(FLERR, start_arg,
+               "Fix wall/hardsphere start = {} is too far from the current time {}: the "
+               "oscillation's phase there, {:.3g} rad, has lost its precision (it must stay "
+               "below 1e9 rad)",
+               start, current_time(), wall->motion.omega * (current_time() - wall->origin));
   wall->init_tallies();
   wall->groupbit = groupbit;
 

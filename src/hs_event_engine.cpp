@@ -39,8 +39,16 @@ bool CoeffTable::any_rough() const
 {
   for (int i = 1; i <= ntypes; i++)
     for (int j = 1; j <= ntypes; j++)
-      if (e_t(i, j) != 1.0) return true;
+      if (collides(i, j) && e_t(i, j) != 1.0) return true;
   return false;
+}
+
+bool CoeffTable::all_hard() const
+{
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = 1; j <= ntypes; j++)
+      if (!collides(i, j)) return false;
+  return true;
 }
 
 bool EventEngine::HistoryEvent::operator==(const HistoryEvent &o) const
@@ -202,6 +210,7 @@ void EventEngine::link(int i)
     if (j == i) return;
     const double s = ri + radius[j] + 2.0 * delta_;
     if (d2 >= s * s) return;
+    if (some_soft_ && !coeffs_->collides(type[i], type[j])) return;
     int kk[3] = {k[0], k[1], k[2]};
     if (local_)    // the grid's own periodic images plus those of the ghost copies
       for (int q = 0; q < 3; q++) kk[q] += image[3 * j + q] - image[3 * i + q];
@@ -872,6 +881,7 @@ void EventEngine::start_fresh(double T, const double *g, double t0)
   }
   gabs_ = std::sqrt(dot3(g_, g_));
   ns_ = static_cast<int>(sources_.size());
+  some_soft_ = coeffs_ && !coeffs_->all_hard();
   // the engine's own positions lie in the periodic box, wrapped as LAMMPS wraps atoms (so that
   // a run started from a restart file, whose atoms LAMMPS has wrapped, starts from the same
   // state); shift_ holds the image each sphere is handed out in
@@ -1291,6 +1301,7 @@ std::vector<EventEngine::Overlap> EventEngine::find_overlaps(double tol, int max
       if (j == i || (j < i && (!local_ || owned[j])) || static_cast<int>(out.size()) >= maxreport)
         return;
       if (tag[j] == tag[i]) return;
+      if (coeffs_ && !coeffs_->collides(type[i], type[j])) return;    // soft pairs may overlap
       const double s = radius[i] + radius[j];
       double d[3];
       for (int q = 0; q < 3; q++) d[q] = xs[3 * j + q] + k[q] * len[q] - xi[q];

@@ -60,15 +60,21 @@ namespace HardSphere {
 struct CoeffTable {
   int ntypes = 0;
   std::vector<double> en, et;    // (ntypes+1)^2, row major
+  // 1: the type pair collides as hard spheres; 0: it never does (another pair style of a
+  // pair_style hybrid owns it: its spheres meet through that style's forces only)
+  std::vector<unsigned char> hard;
   void resize(int n)
   {
     ntypes = n;
     en.assign((n + 1) * (n + 1), 1.0);
     et.assign((n + 1) * (n + 1), 1.0);
+    hard.assign((n + 1) * (n + 1), 1);
   }
   double e_n(int i, int j) const { return en[i * (ntypes + 1) + j]; }
   double e_t(int i, int j) const { return et[i * (ntypes + 1) + j]; }
-  bool any_rough() const;
+  bool collides(int i, int j) const { return hard[i * (ntypes + 1) + j] != 0; }
+  bool any_rough() const;    // over the pairs that collide
+  bool all_hard() const;
 };
 
 struct EngineParams {
@@ -155,6 +161,10 @@ class EventSource {
   // asked about, certainly has none (at least tend; the engine then skips the windows before
   // it), or a negative value when the source cannot tell.
   virtual double clear_until() const { return -1.0; }
+  // Whether a contact with this source can change a sphere's spin or its tangential velocity
+  // (a rough surface, e_t != 1): the integrator then carries spins even when every pair is
+  // smooth.
+  virtual bool rough() const { return false; }
   // Apply the contact of sphere i at time t; x, v, w are lab values and v, w are updated.
   virtual SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
                                double mass, double radius, const SourceContact &c) = 0;
@@ -368,7 +378,8 @@ class EventEngine {
   bool keep_epoch_ = false, first_ = true;
   std::vector<double> wprev_;
   double epoch_ = 0.0, tend_ = 0.0, T_ = 0.0, delta_ = 0.0, rmax_ = 0.0;
-  double inv_window_ = 0.0;                          // 1 / (source_horizon T_)
+  bool some_soft_ = false;     // some type pairs never collide (CoeffTable::hard)
+  double inv_window_ = 0.0;    // 1 / (source_horizon T_)
   bool promised_ = false, promised_props_ = true;    // promise_changes() for this step
   std::vector<int> promised_list_;
   double g_[3] = {0, 0, 0}, gabs_ = 0.0;

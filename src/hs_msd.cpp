@@ -219,4 +219,18 @@ MsdResult msd_fft(const double *pos, int nframes, int n, int dim)
   return r;
 }
 
+int alpha2_peak(const MsdResult &r, int lo, int hi)
+{
+  int first = -1, last = -1, best = -1;
+  for (size_t q = 0; q < r.lag.size(); q++) {
+    if (r.lag[q] < lo || r.lag[q] > hi || !(r.alpha2[q] == r.alpha2[q])) continue;
+    if (first < 0) first = static_cast<int>(q);
+    last = static_cast<int>(q);
+    if (best < 0 || r.alpha2[q] > r.alpha2[best]) best = static_cast<int>(q);
+  }
+  if (best < 0 || best == first || best == last) return -1;
+  if (!(r.alpha2[best] > r.alpha2[first] && r.alpha2[best] > r.alpha2[last])) return -1;
+  return best;
+}
+
 }    // namespace HardSphere

@@ -37,6 +37,12 @@ double alpha2_of(double msd, double m4, int dim);
 MsdResult msd_direct(const double *pos, int nframes, int n, int dim, const std::vector<int> &lags);
 MsdResult msd_fft(const double *pos, int nframes, int n, int dim);
 
+// t*, the lag of the peak of alpha2 over the lags in [lo, hi] (in frames): the index in r of the
+// largest alpha2 there when it is an interior maximum (above the values at both ends of the
+// range); -1 when alpha2 has none (it falls or rises throughout, or peaks at an end): a caller
+// must then say so rather than take an endpoint. NaN values are never a peak.
+int alpha2_peak(const MsdResult &r, int lo, int hi);
+
 // log-spaced lags 1 .. nframes - 1 (about per_decade per decade, each at least one apart), with 0
 std::vector<int> log_lags(int nframes, int per_decade);
 

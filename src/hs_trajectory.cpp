@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <numeric>
@@ -30,7 +32,7 @@ namespace {
   {
     char *end = nullptr;
     v = std::strtod(s.c_str(), &end);
-    return end && *end == '\0' && !s.empty();
+    return end && *end == '\0' && !s.empty() && std::isfinite(v);
   }
 
   // append one frame (rows of id, x, y, z, radius, type) to t, checking the particle set
@@ -131,6 +133,20 @@ namespace {
     return true;
   }
 
+  // box bounds: finite, lo < hi in each dimension
+  bool box_ok(const double *lo, const double *hi, std::string &err)
+  {
+    for (int a = 0; a < 3; a++)
+      if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !(lo[a] < hi[a])) {
+        char buf[200];
+        std::snprintf(buf, sizeof(buf), "box bounds %clo = %g, %chi = %g: lo must be less than hi",
+                      "xyz"[a], lo[a], "xyz"[a], hi[a]);
+        err = buf;
+        return false;
+      }
+    return true;
+  }
+
   // One row of a frame: val(k, v) gives column k's value (false if it is not a number).
   template <class Val>
   bool take_row(const Columns &m, const Val &val, const double *lo, const double *hi,
@@ -138,10 +154,10 @@ namespace {
                 std::vector<double> &wrp, std::vector<double> &rad, std::vector<int> &typ)
   {
     double v;
-    if (!val(m.id, v)) return false;
+    if (!val(m.id, v) || !std::isfinite(v)) return false;
     id.push_back(std::llround(v));
     for (int a = 0; a < 3; a++) {
-      if (!val(m.pos[a], v)) return false;
+      if (!val(m.pos[a], v) || !std::isfinite(v)) return false;
       const double L = hi[a] - lo[a];
       if (m.mode == 2) v = lo[a] + v * L;
       double wv = v;
@@ -154,6 +170,7 @@ namespace {
     double r = 1.0;
     if (m.rad >= 0 && val(m.rad, v)) r = v;
     if (m.dia >= 0 && val(m.dia, v)) r = 0.5 * v;
+    if (!std::isfinite(r) || r < 0.0) return false;
     rad.push_back(r);
     typ.push_back(m.type >= 0 && val(m.type, v) ? static_cast<int>(std::lround(v)) : 1);
     return true;
@@ -248,18 +265,26 @@ namespace {
         hi[a] = box[2 * a + 1];
         t.periodic[a] = boundary[2 * a] == 0;
       }
+      if (!box_ok(lo, hi, err)) {
+        err = where + err;
+        return false;
+      }
       std::vector<long long> id;
       std::vector<double> xyz, wrp, rad;
       std::vector<int> typ;
       for (int64_t k = 0; k < natoms; k++) {
         const double *row = &buf[static_cast<size_t>(k) * nfield];
-        take_row(
-            m,
-            [&](int col, double &v) {
-              v = row[col];
-              return true;
-            },
-            lo, hi, t.periodic, id, xyz, wrp, rad, typ);
+        if (!take_row(
+                m,
+                [&](int col, double &v) {
+                  v = row[col];
+                  return true;
+                },
+                lo, hi, t.periodic, id, xyz, wrp, rad, typ)) {
+          err = where + "atom row " + std::to_string(k) +
+              " has an id, coordinate or radius that is not a finite number (or a negative radius)";
+          return false;
+        }
       }
       if (m.rad >= 0 || m.dia >= 0) t.has_radius = true;
       if (t.nframes == 0)
@@ -313,7 +338,17 @@ bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err)
       err = "line " + std::to_string(lineno) + ": expected ITEM: NUMBER OF ATOMS";
       return false;
     }
-    const long natoms = std::atol(line.c_str());
+    long long natoms = -1;
+    {
+      const auto w = split(line);
+      char *end = nullptr;
+      if (w.size() == 1) natoms = std::strtoll(w[0].c_str(), &end, 10);
+      if (w.size() != 1 || !end || *end != '\0' || natoms < 0 || natoms > 2147483647LL) {
+        err = "line " + std::to_string(lineno) + ": NUMBER OF ATOMS '" + line +
+            "' must be a whole number from 0 to 2147483647";
+        return false;
+      }
+    }
     if (!next(line) || line.rfind("ITEM: BOX BOUNDS", 0) != 0) {
       err = "line " + std::to_string(lineno) + ": expected ITEM: BOX BOUNDS";
       return false;
@@ -334,6 +369,11 @@ bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err)
         err = "line " + std::to_string(lineno) + ": bad box bounds";
         return false;
       }
+      if (!(lo[a] < hi[a])) {
+        err = "line " + std::to_string(lineno) + ": box bounds " + "xyz"[a] + "lo = " + w[0] +
+            ", " + "xyz"[a] + "hi = " + w[1] + ": lo must be less than hi";
+        return false;
+      }
       t.periodic[a] = bw.size() > 3 + static_cast<size_t>(a) && bw[3 + a] == "pp";
     }
     if (!next(line) || line.rfind("ITEM: ATOMS", 0) != 0) {
@@ -347,9 +387,11 @@ bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err)
     std::vector<long long> id;
     std::vector<double> xyz, wrp, rad;
     std::vector<int> typ;
-    for (long k = 0; k < natoms; k++) {
+    for (long long k = 0; k < natoms; k++) {
       if (!next(line)) {
-        err = "truncated frame at timestep " + std::to_string((long long) time);
+        err = "truncated frame at timestep " + std::to_string((long long) time) +
+            ": NUMBER OF ATOMS says " + std::to_string(natoms) + ", the file ends after " +
+            std::to_string(k) + " atom lines";
         return false;
       }
       const auto w = split(line);
@@ -361,7 +403,8 @@ bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err)
         return to_double(w[col], v);
       };
       if (!take_row(m, val, lo, hi, t.periodic, id, xyz, wrp, rad, typ)) {
-        err = "line " + std::to_string(lineno) + ": bad number";
+        err = "line " + std::to_string(lineno) +
+            ": an id, coordinate or radius is not a finite number (or a radius is negative)";
         return false;
       }
     }

@@ -387,7 +387,20 @@ double Wall::search(const WallSurface &s, int b, double a, double end, double t,
         }
         up = r.t < 0.0 ? -1.0 : r.t - a;
       }
-      if (up < 0.0) return -1.0;
+      if (up < 0.0) {
+        // closed and not opening in the window (a sphere placed exactly touching a floor and at
+        // rest under gravity, or one a round-off behind it and rising too slowly to clear it):
+        // in contact again as soon as the gap starts to close, when its rate f1 + f2 h turns
+        // negative; left alone it would sink through the surface
+        if (poly && first && f2 < 0.0) {
+          const double h = std::max(f1, 0.0) / -f2;
+          if (a + h < end) {
+            relative(s, a + h, t, x, v, y, u);
+            if (valid(s, b, y, radius, true)) return a + h;
+          }
+        }
+        return -1.0;
+      }
       // step just past the opening so that the closing search starts on the open side
       a += up;
       fd(a, f0, f1);
@@ -455,7 +468,13 @@ double Wall::oscillating_plane(const WallSurface &s, double a, double end, doubl
       recheck = true;
       return r.t;
     }
-    if (r.t < 0.0) return -1.0;
+    if (r.t < 0.0) {
+      // closed and not opening in the window: the gap's rate cannot turn negative before
+      // f1 / M; a contact then (grazing: the sphere leaves at the separation speed), so that
+      // the sphere does not sink through the plane while it is not looked at
+      const double h = f1 > 0.0 ? f1 / M : 0.0;
+      return a + h < end ? a + h : -1.0;
+    }
     a = r.t;
   }
   const RootSearch r = bounded_contact(fd, a, end, M, tol);
@@ -737,7 +756,9 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
     const double un_p = dot3(up, nc);
     press += (dot3(up, up) - un_p * un_p) / (s.radius - radius);
   }
-  const double vrest = std::sqrt(2.0 * press * rest * radius);
+  // (at least MIN_HOP radii, the checks' own tolerance, even with rest 0: a sphere at rest on a
+  // floor would otherwise meet it again at the same instant without end, or in ever shorter hops)
+  const double vrest = std::sqrt(2.0 * press * std::max(rest, MIN_HOP) * radius);
   // no contact leaves the sphere separating slower than this (which also guarantees that a
   // grazing contact, whose normal speed round-off may show as zero, is not found again at once)
   const double vsep = std::max(vrest, 1e-10 * std::sqrt(dot3(u, u)));

@@ -61,6 +61,7 @@ class Wall : public EventSource {
   double rest = 1e-4;          // rest-height guard h / R
   double tol = 1e-12;          // contact tolerance of the bounded search, in sphere radii
   double behind_tol = 1e-9;    // a sphere more than this (in radii) behind a surface is reported
+  static constexpr double MIN_HOP = 1e-9;    // rest guard height at least this (in radii)
   const std::vector<int> *mask = nullptr;    // only spheres with (mask[i] & groupbit) collide
   int groupbit = -1;
 
@@ -90,6 +91,7 @@ class Wall : public EventSource {
   double penetration(int i, const double *x, double radius, double t) override;
   bool may_reach(const double *c, double radius, double margin) const override;
   double clear_until() const override { return clear_; }
+  bool rough() const override { return et != 1.0; }
 
  private:
   double t0_ = 0.0, T_ = 0.0, g_[3] = {0.0, 0.0, 0.0};

@@ -7,7 +7,7 @@
 // table of tracked particles with --table), with the same kernels as the LAMMPS styles.
 //   hsanalyse psi6 FILE [--k N | --cutoff RC] [--plane x|y|z] [--threshold T]
 //   hsanalyse psi6-atom FILE --frame F [same options]
-//   hsanalyse msd FILE [--plane x|y|z] [--lags all|M]
+//   hsanalyse msd FILE [--plane x|y|z] [--lags all|M] [--peak-min L] [--peak-max L]
 //   hsanalyse vanhove FILE --lag L [--plane x|y|z] [--bins B]
 //   hsanalyse strings FILE --lag L [--rstar R | --fraction F] [--delta D] [--plane x|y|z]
 //                     [--histogram 1]
@@ -55,7 +55,8 @@ int main(int argc, char **argv)
   }
   const std::vector<std::string> known = {"k",     "cutoff",   "plane", "threshold",
                                           "frame", "lags",     "lag",   "bins",
-                                          "rstar", "fraction", "delta", "histogram"};
+                                          "rstar", "fraction", "delta", "histogram",
+                                          "peak-min", "peak-max"};
   for (const auto &o : opt)
     if (std::find(known.begin(), known.end(), o.first) == known.end())
       return fail("unknown option --" + o.first);
@@ -75,17 +76,38 @@ int main(int argc, char **argv)
   }
   const int d0 = (axis + 1) % 3, d1 = (axis + 2) % 3;
   const int n = t.n;
-  auto num = [&](const char *k, double def) {
-    return opt.count(k) ? std::atof(opt[k].c_str()) : def;
+  // option values: finite numbers (whole numbers where asked), named in the message otherwise
+  std::string bad;
+  auto num = [&](const char *k, double def, bool whole = false) {
+    if (!opt.count(k)) return def;
+    const std::string &s = opt[k];
+    char *end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || !end || *end != '\0' || !std::isfinite(v))
+      bad = "--" + std::string(k) + " " + s + " is not a finite number";
+    else if (whole && (v != std::floor(v) || std::fabs(v) > 2e9))
+      bad = "--" + std::string(k) + " " + s + " must be a whole number";
+    return bad.empty() ? v : def;
   };
+  for (const char *k : {"k", "frame", "lag", "bins", "histogram", "peak-min", "peak-max"})
+    num(k, 0.0, true);
+  for (const char *k : {"cutoff", "threshold", "rstar", "fraction", "delta"}) num(k, 0.0);
+  if (opt.count("lags") && opt["lags"] != "all") num("lags", 0.0, true);
+  if (!bad.empty()) return fail(bad);
+  for (int i = 0; i < n; i++)
+    if (!(t.radius[i] >= 0.0))
+      return fail(file + ": particle " + std::to_string(t.ids[i]) +
+                  " has a negative or non-finite radius");
 
   if (cmd == "psi6" || cmd == "psi6-atom") {
     Psi6Options o;
     o.k = static_cast<int>(num("k", 6));
     o.cutoff = num("cutoff", 0.0);
     o.threshold = num("threshold", 0.7);
-    if (o.k < 1 || o.cutoff < 0.0 || o.threshold <= 0.0 || o.threshold > 1.0)
-      return fail("--k >= 1, --cutoff > 0 and 0 < --threshold <= 1 required");
+    if (o.k < 1) return fail("--k " + opt["k"] + " must be >= 1");
+    if (o.cutoff < 0.0) return fail("--cutoff " + opt["cutoff"] + " must be > 0");
+    if (o.threshold <= 0.0 || o.threshold > 1.0)
+      return fail("--threshold " + opt["threshold"] + " must be in (0, 1]");
     if (o.cutoff == 0.0 && n <= o.k)
       return fail(std::to_string(n) + " particles, fewer than k + 1 = " + std::to_string(o.k + 1));
     const int dims[2] = {d0, d1};
@@ -144,8 +166,8 @@ int main(int argc, char **argv)
     if (lags == "all")
       r = msd_fft(p.data(), t.nframes, n, dim);
     else {
-      const int per = std::atoi(lags.c_str());
-      if (per < 1) return fail("--lags must be all or >= 1");
+      const int per = static_cast<int>(num("lags", 10, true));
+      if (per < 1) return fail("--lags " + lags + " must be all or a whole number >= 1");
       r = msd_direct(p.data(), t.nframes, n, dim, log_lags(t.nframes, per));
     }
     std::printf("# lag(frames) time msd dr4 alpha2 (%dd, %d particles, %d frames)\n", dim, n,
@@ -153,6 +175,18 @@ int main(int argc, char **argv)
     for (size_t q = 0; q < r.lag.size(); q++)
       std::printf("%d %.17g %.17g %.17g %.17g\n", r.lag[q], t.time[r.lag[q]] - t.time[0], r.msd[q],
                   r.m4[q], r.alpha2[q]);
+    // t*: an interior maximum of alpha2 over lags peak-min .. peak-max (default 1 .. a third of
+    // the run: longer lags have few independent origins), or none
+    const int plo = static_cast<int>(num("peak-min", 1, true));
+    const int phi = static_cast<int>(num("peak-max", std::max(2, t.nframes / 3), true));
+    if (plo < 0 || phi <= plo) return fail("--peak-min and --peak-max must give 0 <= min < max");
+    const int k = alpha2_peak(r, plo, phi);
+    if (k >= 0)
+      std::printf("# t*: alpha2 peaks at lag %d frames (time %.17g), alpha2 = %.17g\n", r.lag[k],
+                  t.time[r.lag[k]] - t.time[0], r.alpha2[k]);
+    else
+      std::printf("# t*: none: alpha2 has no interior maximum over lags %d .. %d frames\n", plo,
+                  phi);
     return 0;
   }
   if (cmd == "vanhove" || cmd == "strings") {
@@ -167,7 +201,8 @@ int main(int argc, char **argv)
           for (int a = 0; a < dim; a++)
             dr.push_back(p[((size_t) (f + lag) * n + i) * dim + a] -
                          p[((size_t) f * n + i) * dim + a]);
-      const int bins = static_cast<int>(num("bins", 50));
+      const int bins = static_cast<int>(num("bins", 50, true));
+      if (bins < 1) return fail("--bins " + opt["bins"] + " must be >= 1");
       const auto v = van_hove(dr.data(), static_cast<int>(dr.size() / dim), dim, bins);
       std::printf("# r P_measured P_gaussian (<dr^2> = %.17g, r* = %.17g)\n", v.msd, v.rstar);
       for (size_t b = 0; b < v.r.size(); b++)
@@ -182,7 +217,17 @@ int main(int argc, char **argv)
                   "diameters in the file's length unit)");
     const double delta = num("delta", 0.6 * dmax);
     const double rstar = num("rstar", 0.0), fraction = num("fraction", 0.0);
-    if (rstar <= 0.0 && fraction <= 0.0) return fail("strings need --rstar R or --fraction F");
+    if (opt.count("rstar") && opt.count("fraction"))
+      return fail("strings take --rstar R or --fraction F, not both");
+    if (!opt.count("rstar") && !opt.count("fraction"))
+      return fail("strings need --rstar R or --fraction F");
+    if (opt.count("rstar") && !(rstar > 0.0))
+      return fail("--rstar " + opt["rstar"] + " must be > 0 (a distance)");
+    if (opt.count("fraction") && !(fraction > 0.0 && fraction <= 1.0))
+      return fail("--fraction " + opt["fraction"] + " must be in (0, 1]");
+    if (!(delta > 0.0))
+      return fail("--delta " + (opt.count("delta") ? opt["delta"] : std::to_string(delta)) +
+                  " must be > 0");
     double lo[3], hi[3];
     bool per[3];
     const int dims[3] = {dim == 3 ? 0 : d0, dim == 3 ? 1 : d1, 2};

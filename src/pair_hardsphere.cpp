@@ -21,6 +21,7 @@
 
 #include "hs_event_engine.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -90,9 +91,12 @@ void PairHardsphere::coeff(int narg, char **arg)
   if (narg < 3) utils::missing_cmd_args(FLERR, "pair_coeff hardsphere", error);
   if (!allocated) allocate();
 
-  if (!utils::is_double(arg[2])) {
-    if (strcmp(arg[0], "*") != 0 || strcmp(arg[1], "*") != 0)
-      error->all(FLERR, "Pair_coeff hardsphere with a parameter file must use * * for the types");
+  // a parameter file comes as "* * file names...": anything else (or a fourth argument that is
+  // a number) is the numeric form, whose values utils::numeric checks
+  const bool stars = strcmp(arg[0], "*") == 0 && strcmp(arg[1], "*") == 0;
+  const bool file_form =
+      stars && !utils::is_double(arg[2]) && !(narg == 4 && utils::is_double(arg[3]));
+  if (file_form) {
     if (narg != 3 + atom->ntypes)
       error->all(FLERR,
                  "Pair_coeff hardsphere with a parameter file needs one material name per atom "
@@ -110,6 +114,12 @@ void PairHardsphere::coeff(int narg, char **arg)
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  if (!utils::is_double(arg[2]))
+    error->all(FLERR, 2, "Pair_coeff hardsphere e_n = {} is not a number: it must be in [0, 1]",
+               arg[2]);
+  if (!utils::is_double(arg[3]))
+    error->all(FLERR, 3, "Pair_coeff hardsphere e_t = {} is not a number: it must be in [-1, 1]",
+               arg[3]);
   const double en = utils::numeric(FLERR, arg[2], false, lmp);
   const double et = utils::numeric(FLERR, arg[3], false, lmp);
   if (en < 0.0 || en > 1.0)
@@ -248,7 +258,8 @@ void PairHardsphere::init_style()
     if (!utils::strmatch(ifix->style, "^pour") && !utils::strmatch(ifix->style, "^deposit"))
       continue;
     for (int i = 1; i <= ntypes; i++) {
-      auto *r = (double *) ifix->extract("radius", i);
+      int itype = i;    // extract() overwrites its second argument (the data's dimension)
+      auto *r = (double *) ifix->extract("radius", itype);
       if (r && *r > 0.0) local[i] = MAX(local[i], *r);
     }
   }
@@ -262,6 +273,11 @@ void PairHardsphere::init_style()
     maxrad_all = MAX(maxrad_all, maxrad[i]);
   }
   // no neighbor list is requested: the collision engine finds its own candidate pairs
+
+  // the type pairs this style owns are those init_one() is called for (all of them, unless a
+  // pair_style hybrid gives some to other styles): the others never collide as hard spheres
+  if (table_->ntypes != ntypes) table_->resize(ntypes);
+  std::fill(table_->hard.begin(), table_->hard.end(), 0);
 }
 
 /* ----------------------------------------------------------------------
@@ -297,6 +313,7 @@ double PairHardsphere::init_one(int i, int j)
   if (table_->ntypes != ntypes) table_->resize(ntypes);
   table_->en[i * (ntypes + 1) + j] = table_->en[j * (ntypes + 1) + i] = e_n[i][j];
   table_->et[i * (ntypes + 1) + j] = table_->et[j * (ntypes + 1) + i] = e_t[i][j];
+  table_->hard[i * (ntypes + 1) + j] = table_->hard[j * (ntypes + 1) + i] = 1;
 
   double cut = maxrad[i] + maxrad[j];
   if (cut <= 0.0) cut = 2.0 * maxrad_all;    // type not present yet

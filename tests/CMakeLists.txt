@@ -87,3 +87,20 @@ add_test(NAME analyser_identical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyser/check_identical.sh $<TARGET_FILE:LAMMPS::lmp>
     $<TARGET_FILE:hardsphereplugin> $<TARGET_FILE:hsanalyse> ${CMAKE_CURRENT_SOURCE_DIR}/analyser)
 set_tests_properties(analyser_identical PROPERTIES LABELS examples TIMEOUT 300)
+# tools/run-example.sh: --help, an unknown example, --out DIR
+add_test(NAME run_example_script
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_run_example.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(run_example_script PROPERTIES LABELS examples TIMEOUT 600)
+
+# The LAMMPS Python module installed by the bootstrap into the LAMMPS prefix drives the plugin
+get_filename_component(LAMMPS_PYTHON_DIR "${LAMMPS_DIR}/../../python3/site-packages" ABSOLUTE)
+add_test(NAME python_module
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_python_module.py
+    $<TARGET_FILE:hardsphereplugin>)
+set_tests_properties(python_module PROPERTIES LABELS examples TIMEOUT 120
+  ENVIRONMENT "PYTHONPATH=${LAMMPS_PYTHON_DIR}")
+
+# hsanalyse rejects bad input with a message naming the argument or line
+add_test(NAME analyser_bad_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyser/check_bad_input.sh $<TARGET_FILE:hsanalyse>)
+set_tests_properties(analyser_bad_input PROPERTIES LABELS unit TIMEOUT 60)

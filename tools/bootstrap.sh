@@ -48,7 +48,23 @@ if [ "${HARDSPHERE_NO_APT:-0}" != 1 ]; then
   fi
 fi
 
+# The LAMMPS Python module (python/lammps of the source, pure Python) into the prefix, with a
+# link to the prefix's liblammps.so beside it (the module loads the library next to itself
+# first, so Debian 12's old liblammps is never picked up):
+#   PYTHONPATH=$PREFIX/lib/python3/site-packages /usr/bin/python3 -c 'import lammps'
+PYDIR=$PREFIX/lib/python3/site-packages
+install_python_module() {
+  [ -f "$PYDIR/lammps/core.py" ] && [ -e "$PYDIR/lammps/liblammps.so" ] && return 0
+  [ -f "$SRC/python/lammps/core.py" ] || { log "no python/lammps in $SRC"; return 1; }
+  log "installing the LAMMPS Python module into $PYDIR"
+  mkdir -p "$PYDIR"
+  rm -rf "$PYDIR/lammps"
+  cp -r "$SRC/python/lammps" "$PYDIR/lammps"
+  ln -sf "$PREFIX/lib/liblammps.so" "$PYDIR/lammps/liblammps.so"
+}
+
 if [ -f "$STAMP" ]; then
+  install_python_module
   log "LAMMPS $LAMMPS_VERSION found in $PREFIX"
   echo "LAMMPS_PREFIX=$PREFIX"
   echo "LAMMPS_SOURCE_DIR=$SRC/src"
@@ -122,6 +138,7 @@ cmake --install "$BUILD" >&2
 # and pipefail fails the check although PLUGIN is there)
 "$PREFIX/bin/lmp" -h | grep "PLUGIN" >/dev/null || { log "installed lmp lacks PLUGIN"; exit 1; }
 rm -rf "$BUILD" "$DL"
+install_python_module
 touch "$STAMP"
 log "LAMMPS $LAMMPS_VERSION installed in $PREFIX"
 echo "LAMMPS_PREFIX=$PREFIX"

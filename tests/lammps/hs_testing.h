@@ -93,6 +93,20 @@ inline std::vector<std::string> rank0_data_lines(const std::string &file)
   return lines;
 }
 
+// The whole text of a file (a LAMMPS log) that rank 0 wrote, read on rank 0 after all ranks
+// got here; empty on the other ranks. The file is removed.
+inline std::string rank0_text(const std::string &file)
+{
+  MPI_Barrier(MPI_COMM_WORLD);
+  int me;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  if (me != 0) return std::string();
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(file.c_str());
+  return text;
+}
+
 // Expect a LAMMPS error whose message matches the regex.
 #define EXPECT_LMP_ERROR(pattern, cmd)                                           \
   do {                                                                           \

@@ -11,6 +11,7 @@
 #include "force.h"
 #include "input.h"
 #include "modify.h"
+#include "update.h"
 
 #include <algorithm>
 #include <array>
@@ -215,4 +216,27 @@ TEST_F(GravityTest, BadInput)
   EXPECT_LMP_ERROR("needs the G keyword in units lj", command("fix g all gravity/tree"));
   EXPECT_LMP_ERROR("order = 1 must be 0", command("fix g all gravity/tree G 1 order 1"));
   EXPECT_LMP_ERROR("Unknown fix gravity/tree keyword soft", command("fix g all gravity/tree G 1 soft 1"));
+}
+
+// The uniform 'gravity' keyword of fix nve/hardsphere together with self-gravity (they are
+// different forces, not gravity counted twice): the orbiting pair's centre of mass falls as
+// z = -t^2 / 2 (the pair's own attraction sums to zero), and their separation keeps the
+// circular orbit's 2 as without the keyword.
+TEST_F(GravityTest, UniformGravityKeywordWithSelfGravity)
+{
+  auto c = orbit_commands("");
+  auto hs = std::find(c.begin(), c.end(), "fix hs all nve/hardsphere");
+  ASSERT_NE(hs, c.end());
+  *hs = "fix hs all nve/hardsphere gravity 0 0 -1";
+  commands(c);
+  command("run 400");
+  auto *atom = lmp->atom;
+  double loc[2] = {0.0, 0.0}, all[2];
+  for (int i = 0; i < atom->nlocal; i++) loc[atom->tag[i] - 1] = atom->x[i][2];
+  MPI_Allreduce(loc, all, 2, MPI_DOUBLE, MPI_SUM, lmp->world);
+  const double t = 400 * lmp->update->dt;
+  EXPECT_NEAR(0.5 * (all[0] + all[1]), -0.5 * t * t, 1e-9);
+  EXPECT_NEAR(all[0] - all[1], 0.0, 1e-9);
+  const double d = std::sqrt(std::pow(value("x[1]-x[2]"), 2) + std::pow(value("y[1]-y[2]"), 2));
+  EXPECT_NEAR(d, 2.0, 1e-4);
 }

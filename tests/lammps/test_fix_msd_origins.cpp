@@ -2,6 +2,7 @@
 
 #include "hs_testing.h"
 
+#include "comm.h"
 #include "fix.h"
 #include "modify.h"
 
@@ -87,4 +88,26 @@ TEST_F(MsdTest, BadInput)
   EXPECT_LMP_ERROR("lags 0 must be all or >= 1", command("fix m all msd/origins 1 10 lags 0"));
   EXPECT_LMP_ERROR("Unknown fix msd/origins keyword: every",
                    command("fix m all msd/origins 1 10 every 2"));
+}
+
+// Under rerun the first frame is taken once: a dump of 11 frames gives 11 frames (lags 0..10)
+// and the ballistic MSD at every lag (a doubled first frame gave 12 and a wrong lag 1).
+TEST_F(MsdTest, RerunTakesEachFrameOnce)
+{
+  ballistic();
+  const std::string dump = "msd_rerun_" + std::to_string(nprocs()) + ".dump";
+  commands({"dump d all custom 5 " + dump + " id type x y z ix iy iz", "run 50", "undump d",
+            "unfix nve", "fix m all msd/origins 5 100 lags all",
+            "rerun " + dump + " dump x y z ix iy iz"});
+  auto *f = lmp->modify->get_fix_by_id("m");
+  f->compute_array(0, 0);
+  EXPECT_EQ(f->size_array_rows, 11);
+  double v2, v4;
+  moments(false, v2, v4);
+  for (int q : {1, 5, 10}) {
+    const double t = q * 0.5;
+    EXPECT_NEAR(cell(q, 2), v2 * t * t, 1e-9 * v2 * t * t) << q;
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (lmp->comm->me == 0) std::remove(dump.c_str());
 }

@@ -4,6 +4,7 @@
 #include "hs_testing.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "fix.h"
 #include "modify.h"
@@ -432,4 +433,172 @@ TEST_F(FixTest, BadInput)
             "fix hs all nve/hardsphere overlap warn"});
   command("run 0");    // warns, runs
   SUCCEED();
+}
+
+// The README's minimal input: thermo's pressure at step 0 (before any collision) is the ideal
+// gas's, n kT, on any number of ranks (the collisional virial was read before it was set).
+TEST_F(FixTest, PressureAtStepZeroIsKinetic)
+{
+  commands({"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
+            "lattice fcc 0.1", "region box block 0 10 0 10 0 10", "create_box 1 box",
+            "create_atoms 1 box", "set type 1 diameter 1.0", "set type 1 mass 1.0",
+            "velocity all create 1.0 4928459 dist gaussian mom yes", "pair_style hardsphere",
+            "pair_coeff 1 1 0.9 1.0", "fix hs all nve/hardsphere", "timestep 0.02",
+            "thermo_style custom step temp press f_hs[1] f_hs[2]", "run 0"});
+  const double p = value("press"), T = value("temp"), V = value("vol");
+  const double n = lmp->atom->natoms;
+  ASSERT_TRUE(std::isfinite(p));
+  EXPECT_NEAR(p, (n - 1.0) * T / V, 1e-12 * n * T / V);    // temp has 3n - 3 degrees
+}
+
+// fix adapt growing the diameters of two spheres at rest until they overlap: a warning names
+// the pair at once (the next run's set-up check would otherwise be the first word of it).
+TEST_F(FixTest, AdaptGrowingIntoOverlapWarnsAtOnce)
+{
+  const std::string logfile = "adapt_overlap_" + std::to_string(nprocs()) + ".log";
+  commands({"units lj", "atom_style sphere 1", "boundary f f f", "comm_modify vel yes",
+            "region b block -5 5 -5 5 -5 5", "create_box 1 b", "create_atoms 1 single 0 0 0", "create_atoms 1 single 1.05 0 0",
+            "set group all diameter 1.0", "set group all density 1.0", "velocity all set 0 0 0",
+            "pair_style hardsphere", "pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere",
+            "variable d equal 1.0+0.001*elapsed", "fix ad all adapt 1 atom diameter v_d",
+            "timestep 0.01", "log " + logfile, "run 100", "log none"});
+  const std::string text = rank0_text(logfile);
+  if (lmp->comm->me == 0) {
+    EXPECT_TRUE(std::regex_search(text, std::regex("overlapping spheres at step (5[1-9]|6[0-9]): "
+                                                   "atoms 1 \\(.*\\) and 2 \\(")))
+        << text;
+    EXPECT_NE(text.find("after fix ad changed the sizes"), std::string::npos);
+  }
+}
+
+// Inputs that used to run with a wrong result and no error, and misleading messages.
+TEST_F(FixTest, BadInputThatRanSilently)
+{
+  auto fresh = [&](const std::string &boundary = "f f f", double half = 5.0) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary " + boundary, "comm_modify vel yes",
+              fmt::format("region b block -{0} {0} -{0} {0} -{0} {0}", half), "create_box 1 b",
+              "create_atoms 1 single 0 0 0", "create_atoms 1 single 2 0 0",
+              "set group all diameter 1.0", "set group all mass 1.0", "pair_style hardsphere",
+              "pair_coeff 1 1 0.5 1.0"});
+  };
+  fresh();
+  commands({"fix hs all nve/hardsphere", "timestep -0.01"});
+  EXPECT_LMP_ERROR("needs a positive time step \\(timestep = -0.01\\)", command("run 10"));
+  fresh();
+  commands({"fix hs all nve/hardsphere", "fix hs2 all nve/hardsphere"});
+  EXPECT_LMP_ERROR("fix hs2 is a second fix nve/hardsphere", command("run 10"));
+  fresh();
+  commands({"group one id 1", "fix hs all nve/hardsphere", "fix n one nve"});
+  EXPECT_LMP_ERROR("1 of its atoms are also integrated by fix n \\(nve\\)", command("run 10"));
+  // an integrator of other atoms is fine
+  fresh();
+  commands({"group one id 1", "group two id 2", "fix hs one nve/hardsphere", "fix n two nve",
+            "run 10"});
+  // one sphere wider than its periodic box
+  fresh("p p p", 0.45);
+  commands({"delete_atoms group all", "create_atoms 1 single 0 0 0", "set group all diameter 1.0",
+            "fix hs all nve/hardsphere"});
+  EXPECT_LMP_ERROR("the largest sphere \\(diameter 1\\) is wider than the periodic box in x "
+                   "\\(0.9\\)",
+                   command("run 10"));
+  // a sphere that leaves through a fixed boundary is named at once
+  fresh();
+  commands({"set atom 1 vx 10", "fix hs all nve/hardsphere", "timestep 0.1"});
+  EXPECT_LMP_ERROR("atom 2 left the box through its fixed x boundary at step 5 \\(at 5 0 0",
+                   command("run 100"));
+  // ... unless thermo_modify lost says otherwise
+  fresh();
+  commands({"set atom 2 vx 10", "fix hs all nve/hardsphere", "thermo_modify lost ignore",
+            "timestep 0.1", "run 100"});
+  EXPECT_EQ(lmp->atom->natoms, 1);
+  // a run that cannot finish a step says how far the fastest sphere goes in one
+  fresh("p p p", 5.0);
+  commands({"set atom 1 vx 1e20", "fix hs all nve/hardsphere", "timestep 0.1"});
+  EXPECT_LMP_ERROR("the fastest sphere, atom [12], travels [0-9.]+e\\+1[89] of its diameters "
+                   "in a step: reduce the time step",
+                   command("run 10"));
+}
+
+// On one rank parallel domain gives the replicated result to the last bit, through the fresh
+// starts of the predictions every 1000 steps too (they used to differ after step 1000: a fresh
+// anchor of domain mode was not wrapped into the periodic box as the replicated engine wraps its
+// positions). A dense inelastic rough gas, 1400 steps.
+TEST_F(FixTest, SerialDomainEqualsReplicatedAcrossRefresh)
+{
+  if (nprocs() > 1) GTEST_SKIP() << "one rank";
+  std::vector<double> out[2];
+  int k = 0;
+  for (const char *mode : {"replicated", "domain"}) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
+              "lattice fcc 0.4", "region b block 0 5 0 5 0 5", "create_box 1 b",
+              "create_atoms 1 box", "set type 1 diameter 1.0", "set type 1 mass 1.0",
+              "velocity all create 1.0 5 dist gaussian mom yes loop geom",
+              "pair_style hardsphere", "pair_coeff 1 1 0.9 0.5",
+              std::string("fix hs all nve/hardsphere parallel ") + mode, "timestep 0.02",
+              "run 1400"});
+    out[k++] = global_state(lmp);
+  }
+  EXPECT_EQ(max_abs_diff(out[0], out[1]), 0.0);
+}
+
+// What a split run reproduces (doc/fix_nve_hardsphere.rst, Restart info): every run starts its
+// predictions afresh, so 'run N; run N', 'run N; write_restart; run N' and a read_restart
+// continuation of it give the same bits, in both parallel modes (a single 'run 2N' does not
+// start afresh at N and differs by round-off).
+TEST_F(FixTest, SplitRunsAndRestartContinuationAgree)
+{
+  const std::string file = "hs_split_" + std::to_string(nprocs()) + ".rst";
+  for (const std::string mode : {"replicated", "domain"}) {
+    auto scene = [&]() {
+      destroy();
+      create();
+      commands({"units lj", "atom_style sphere", "boundary p p p", "comm_modify vel yes",
+                "lattice fcc 0.4", "region b block 0 4 0 4 0 4", "create_box 1 b",
+                "create_atoms 1 box", "set type 1 diameter 1.0", "set type 1 mass 1.0",
+                "variable vx atom sin(id*12.9898)", "variable vy atom cos(id*78.233)",
+                "variable vz atom sin(id*37.719+1.0)", "velocity all set v_vx v_vy v_vz",
+                "pair_style hardsphere", "pair_coeff 1 1 0.8 0.5"});
+    };
+    const std::string fix = "fix hs all nve/hardsphere tc 0.02 parallel " + mode;
+    scene();
+    commands({fix, "timestep 0.02", "run 300", "run 300"});
+    const auto two_runs = global_state(lmp);
+    const double n_two = fixvec(2);
+    scene();
+    commands({fix, "timestep 0.02", "run 300", "write_restart " + file, "run 300"});
+    const auto written = global_state(lmp);
+    destroy();
+    create();
+    commands({"read_restart " + file, "comm_modify vel yes", fix, "timestep 0.02", "run 300"});
+    const auto resumed = global_state(lmp);
+    EXPECT_EQ(max_abs_diff(two_runs, written), 0.0) << mode;
+    EXPECT_EQ(max_abs_diff(two_runs, resumed), 0.0) << mode;
+    EXPECT_EQ(fixvec(2), n_two) << mode;
+    EXPECT_GT(n_two, 1000) << mode;
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (lmp->comm->me == 0) std::remove(file.c_str());
+  }
+}
+
+// SI units with micrometre spheres and LAMMPS's default skin (1 mm, a thousand diameters): a
+// warning says so before LAMMPS builds its bins and ghost layers (in a periodic box that set-up
+// seemed to hang, with no word).
+TEST_F(FixTest, SkinFarLargerThanSpheresWarns)
+{
+  const std::string logfile = "skin_warning_" + std::to_string(nprocs()) + ".log";
+  commands({"units si", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+            "region b block 0 1e-4 0 1e-4 0 1e-4", "create_box 1 b",
+            "create_atoms 1 single 2e-5 2e-5 2e-5", "create_atoms 1 single 6e-5 6e-5 6e-5",
+            "set group all diameter 1e-6", "set group all density 2500", "pair_style hardsphere",
+            "pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere", "timestep 1e-6",
+            "log " + logfile, "run 0", "log none"});
+  const std::string text = rank0_text(logfile);
+  if (lmp->comm->me == 0)
+    EXPECT_NE(text.find("the neighbor skin 0.001 is 1e+03 times the largest sphere diameter 1e-06"),
+              std::string::npos)
+        << text;
 }

@@ -449,3 +449,137 @@ TEST_F(WallTest, BadInput)
   command("run 0");
   SUCCEED();
 }
+
+// A smooth sphere (every pair e_t = 1) sliding onto a rough wall (e_t = 0) under gravity: its
+// contact point's tangential velocity is stopped, so vx drops to 5/7 of its value and it spins
+// up to omega_y = vx' / R (closed form: the impulse J = (2/7) m u_t, I = 2/5 m R^2). The wall
+// alone must switch the spins on.
+TEST_F(WallTest, RoughWallSpinsSmoothSpheres)
+{
+  for (const std::string et_pair : {"1.0", "0.5"}) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -5 5 -5 5 -1 3",
+              "create_box 1 b", "create_atoms 1 single 0 0 1 units box", "set type 1 diameter 0.5",
+              "set type 1 density 1.0", "velocity all set 0.5 0 0", "pair_style hardsphere",
+              "pair_coeff 1 1 1.0 " + et_pair, "fix hs all nve/hardsphere gravity 0 0 -1",
+              "fix floor all wall/hardsphere 1.0 0.0 plane 0 0 0 0 0 1", "timestep 0.01",
+              "run 200"});
+    ASSERT_EQ(fixvec("floor", 2), 1.0) << "pair e_t " << et_pair;
+    auto s = global_state(lmp);
+    EXPECT_NEAR(s[3], 5.0 / 14.0, 1e-12) << "pair e_t " << et_pair;
+    EXPECT_NEAR(s[7], 10.0 / 7.0, 1e-12) << "pair e_t " << et_pair;
+    EXPECT_NEAR(s[6], 0.0, 1e-14);
+    EXPECT_NEAR(s[8], 0.0, 1e-14);
+  }
+}
+
+// fix pour (polydisperse, with its overlap checks against the spheres already there) and fix
+// deposit feed spheres to the integrator: the run completes (it used to hang in the pair
+// style's init), every sphere arrives, none overlaps another or leaves the box.
+TEST_F(WallTest, PourAndDepositInsertSpheres)
+{
+  commands({"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+            "region b block 0 6 0 6 0 12", "create_box 2 b", "pair_style hardsphere",
+            "pair_coeff * * 0.5 1.0", "fix g all gravity 1.0 vector 0 0 -1",
+            "fix hs all nve/hardsphere", "fix w all wall/hardsphere 0.5 1.0 box 0 6 0 6 0 NULL",
+            "region ins block 0.6 5.4 0.6 5.4 6 10",
+            "fix p all pour 40 1 4767548 region ins diam poly 2 0.8 0.5 1.0 0.5", "timestep 0.01",
+            "run 400"});
+  EXPECT_EQ(lmp->atom->natoms, 40);
+  EXPECT_GT(min_pair_gap(), -1e-9);
+  command("unfix p");
+  commands({"region dep block 1 5 1 5 10 11",
+            "fix d all deposit 5 2 50 7781 region dep near 1.0 vz -1 -1 attempt 50", "run 400"});
+  EXPECT_EQ(lmp->atom->natoms, 45);
+  EXPECT_GT(min_pair_gap(), -1e-9);
+  auto s = global_state(lmp);
+  for (int i = 0; i < static_cast<int>(lmp->atom->natoms); i++)
+    for (int d = 0; d < 2; d++) {
+      EXPECT_GT(s[9 * i + d], 0.0);
+      EXPECT_LT(s[9 * i + d], 6.0);
+    }
+}
+
+// The 'gravity' keyword's potential energy is the fix's energy in thermo's pe: in an inelastic
+// rough gas falling in a closed box, kinetic (translational and rotational) plus potential plus
+// dissipated energy stays at its initial value, to round-off.
+TEST_F(WallTest, EnergyBalanceUnderGravity)
+{
+  gas_in_box();
+  commands({"fix hs all nve/hardsphere gravity 0 0 -1",
+            "fix w all wall/hardsphere 0.7 0.6 box 0 6 0 6 0 6", "compute rot all erotate/sphere",
+            "thermo_style custom step ke pe etotal c_rot f_hs[7]", "thermo_modify norm no",
+            "timestep 0.01", "run 0"});
+  const double m_total = value("mass(all)"), zcm = value("xcm(all,z)");
+  EXPECT_NEAR(value("pe"), m_total * zcm, 1e-12 * m_total * zcm);    // -sum m g.x, g = -z
+  const double e0 = value("etotal+c_rot+f_hs[7]");
+  for (int k = 0; k < 4; k++) {
+    command("run 500");
+    EXPECT_NEAR(value("etotal+c_rot+f_hs[7]"), e0, 1e-10 * std::fabs(e0)) << "after " << k;
+  }
+  EXPECT_GT(value("f_hs[7]"), 0.1 * std::fabs(e0));    // much was dissipated
+  command("fix_modify hs energy no");
+  command("run 0");
+  EXPECT_EQ(value("pe"), 0.0);
+}
+
+// Wall inputs that ran with a wrong result (spheres behind an oscillating wall whose phase had
+// lost its precision) or ended in LAMMPS's "Lost atoms".
+TEST_F(WallTest, BadMotionInput)
+{
+  auto fresh = [&]() {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -5 5 -5 5 -5 5",
+              "create_box 1 b", "create_atoms 1 single 0 0 0", "set group all diameter 1.0",
+              "set group all mass 1.0", "pair_style hardsphere", "pair_coeff 1 1 1.0 1.0",
+              "fix hs all nve/hardsphere gravity 0 0 -1"});
+  };
+  fresh();
+  const std::string f = "fix w all wall/hardsphere 0.9 1.0 plane 0 0 -1 0 0 1 ";
+  EXPECT_LMP_ERROR("start = -1e\\+300 is too far from the current time 0",
+                   command(f + "oscillate 0 0 1 0.1 1.0 start -1e300"));
+  command(f + "oscillate 0 0 1 0.1 1.0 start -1e3");    // a start well within range is fine
+  // an oscillation far larger than the box pushes the sphere out through the top: said as such
+  fresh();
+  commands({f + "oscillate 0 0 1 100 1.0", "timestep 0.001"});
+  EXPECT_LMP_ERROR("atom 1 left the box through its fixed z boundary", command("run 2000"));
+}
+
+// A sphere placed exactly touching a floor (zero gap, at rest, under gravity) and a resting
+// stack of three touching spheres on it: with the default rest guard and with rest 0, no
+// sphere sinks into the floor (it used to end 45 % of its radius below it) and no pair
+// overlaps; rest 0 is taken as 1e-9: a resting sphere hops 1e-9 of its radius (about 160
+// contacts a step here), never meeting the floor again at the same instant without end.
+TEST_F(WallTest, ZeroGapOnAFloorHolds)
+{
+  for (const std::string rest : {"", "rest 0"}) {
+    for (int n : {1, 3}) {
+      destroy();
+      create();
+      commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -2 2 -2 2 -1 6",
+                "create_box 1 b"});
+      for (int k = 0; k < n; k++)
+        command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
+      commands({"set type 1 diameter 1.0", "set type 1 mass 1.0", "pair_style hardsphere",
+                "pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere gravity 0 0 -1",
+                "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1 " + rest,
+                "timestep 0.01"});
+      for (int block = 0; block < 10; block++) {
+        command("run 300");
+        auto s = global_state(lmp);
+        for (int k = 0; k < n; k++) EXPECT_GE(s[9 * k + 2] - 0.5, -1e-12) << rest << " " << n;
+        if (n == 3) EXPECT_GT(min_pair_gap(), -1e-12) << rest;
+      }
+      // a sphere at rest on the floor stays within the hop height of the guard
+      auto s = global_state(lmp);
+      EXPECT_LT(s[2] - 0.5, rest.empty() ? 1e-4 * 0.5 * (1 + 1e-9) : (n == 1 ? 1e-9 : 1e-6))
+          << rest << " " << n;
+      if (n == 1 && !rest.empty()) EXPECT_LE(fixvec("floor", 2), 200.0 * 3000);
+      // no collision made elastic by the event cap (with rest 0 the stack's pair collisions
+      // collapse inelastically on the 1e-9 R hops of its bottom sphere: the cap holds them)
+      if (rest.empty() || n == 1) EXPECT_EQ(fixvec("hs", 10), 0.0) << rest << " " << n;
+    }
+  }
+}

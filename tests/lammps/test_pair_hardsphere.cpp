@@ -2,7 +2,9 @@
 
 #include "hs_testing.h"
 
+#include "fix.h"
 #include "force.h"
+#include "modify.h"
 #include "pair.h"
 
 #include <cstdio>
@@ -76,6 +78,12 @@ TEST_F(PairTest, BadInput)
   EXPECT_LMP_ERROR("expected I J e_n e_t", command("pair_coeff 1 1 0.5 0.5 0.5"));
   EXPECT_LMP_ERROR("Numeric index 3 is out of bounds", command("pair_coeff 1 3 0.5 0.5"));
   EXPECT_LMP_ERROR("unexpected argument", command("pair_style hardsphere 2.5"));
+  // values that are not numbers are named as such (not taken for a parameter file)
+  EXPECT_LMP_ERROR("e_n = nan is not a number", command("pair_coeff 1 1 nan 1.0"));
+  EXPECT_LMP_ERROR("e_n = inf is not a number", command("pair_coeff 1 1 inf 1.0"));
+  EXPECT_LMP_ERROR("e_n = abc is not a number", command("pair_coeff 1 2 abc 1.0"));
+  EXPECT_LMP_ERROR("e_t = nan is not a number", command("pair_coeff 1 1 0.5 nan"));
+  EXPECT_LMP_ERROR("e_n = nan is not a number", command("pair_coeff * * nan 1.0"));
   command("pair_coeff 1 1 0.5 1.0");
   command("create_atoms 1 single 1 1 1");
   command("fix hs all nve/hardsphere");
@@ -109,4 +117,46 @@ TEST_F(PairTest, RestartKeepsCoefficients)
   int me;
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (me == 0) std::remove(file.c_str());
+}
+
+// pair_style hybrid hardsphere granular: the pairs hardsphere owns collide as hard spheres
+// (e_n = 0.5: the head-on pair of type 1 separates at half its approach speed, one collision);
+// the pair owned by granular (Hooke springs, no damping) is never predicted as a collision: its
+// spheres overlap while in contact and bounce off elastically through the spring force alone.
+TEST_F(PairTest, HybridLeavesOtherPairsToTheirStyle)
+{
+  commands({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
+            "comm_modify vel yes", "region b block -6 6 -6 6 -6 6", "create_box 2 b",
+            "create_atoms 1 single -1 3 0", "create_atoms 1 single 1 3 0",
+            "create_atoms 2 single -1 -3 0", "create_atoms 2 single 1 -3 0",
+            "set group all diameter 1.0", "set group all mass 1.0", "velocity all set 0 0 0",
+            "set atom 1 vx 0.5", "set atom 2 vx -0.5", "set atom 3 vx 0.5", "set atom 4 vx -0.5",
+            "pair_style hybrid hardsphere granular", "pair_coeff 1 1 hardsphere 0.5 1.0",
+            "pair_coeff 1 2 hardsphere 0.5 1.0",
+            "pair_coeff 2 2 granular hooke 1000.0 0.0 tangential linear_nohistory 0.0 0.0",
+            "fix hs all nve/hardsphere", "timestep 0.001", "run 1000"});
+  EXPECT_NEAR(value("vx[3]"), 0.5, 1e-12);    // just in contact at t = 1
+  // half way through the spring's contact (pi sqrt(m_eff / k) = 0.070): overlapped by about
+  // v_rel / omega = 1 / sqrt(2000) = 0.022
+  command("run 35");
+  EXPECT_LT(value("x[4]-x[3]-1.0"), -0.015);
+  command("run 1965");
+  EXPECT_EQ(lmp->modify->get_fix_by_id("hs")->compute_vector(1), 1.0);    // total collisions
+  EXPECT_NEAR(value("vx[1]"), -0.25, 1e-12);
+  EXPECT_NEAR(value("vx[2]"), 0.25, 1e-12);
+  // the soft pair: elastic bounce through the spring (leapfrog error only), after an overlap
+  EXPECT_NEAR(value("vx[3]"), -0.5, 1e-3);
+  EXPECT_NEAR(value("vx[4]"), 0.5, 1e-3);
+}
+
+// A type pair given both to hardsphere and to another style (hybrid/overlay) cannot work.
+TEST_F(PairTest, HybridOverlayOnOnePairIsAnError)
+{
+  commands({"units lj", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+            "region b block -6 6 -6 6 -6 6", "create_box 2 b", "create_atoms 1 single 0 0 0",
+            "create_atoms 2 single 2 0 0", "set group all diameter 1.0", "set group all mass 1.0",
+            "pair_style hybrid/overlay hardsphere granular", "pair_coeff * * hardsphere 0.5 1.0",
+            "pair_coeff 2 2 granular hooke 1000.0 0.0 tangential linear_nohistory 0.0 0.0",
+            "fix hs all nve/hardsphere"});
+  EXPECT_LMP_ERROR("gives type pair 2 2 to hardsphere and to another style", command("run 0"));
 }

@@ -110,3 +110,26 @@ TEST(Msd, LogLagsCoverTheRun)
   for (size_t q = 1; q < l.size(); q++) EXPECT_GT(l[q], l[q - 1]);
   EXPECT_LT(l.size(), 50u);
 }
+
+// t* only at a genuine interior maximum of alpha2: a peak inside the range is found; a
+// monotonic alpha2 (falling, rising) or one that peaks at an end of the range has none.
+TEST(Msd, Alpha2PeakOnlyWhenInterior)
+{
+  MsdResult r;
+  for (int m = 0; m <= 20; m++) {
+    r.lag.push_back(m);
+    r.msd.push_back(m);
+    r.m4.push_back(m);
+    r.alpha2.push_back(std::exp(-0.1 * (m - 7) * (m - 7)));    // peak at lag 7
+  }
+  EXPECT_EQ(alpha2_peak(r, 1, 20), 7);
+  EXPECT_EQ(alpha2_peak(r, 1, 7), -1);     // the peak at the range's end
+  EXPECT_EQ(alpha2_peak(r, 8, 20), -1);    // falling throughout
+  EXPECT_EQ(alpha2_peak(r, 1, 5), -1);     // rising throughout
+  for (auto &a : r.alpha2) a = 1.0;        // flat: no maximum
+  EXPECT_EQ(alpha2_peak(r, 1, 20), -1);
+  r.alpha2[3] = std::nan("");
+  r.alpha2[10] = 2.0;
+  EXPECT_EQ(alpha2_peak(r, 1, 20), 10);
+  EXPECT_EQ(alpha2_peak(r, 30, 40), -1);    // no lag in range
+}
