@@ -100,6 +100,12 @@ add_test(NAME python_module
 set_tests_properties(python_module PROPERTIES LABELS examples TIMEOUT 120
   ENVIRONMENT "PYTHONPATH=${LAMMPS_PYTHON_DIR}")
 
+# study.py takes t* only at an interior maximum of alpha2
+add_test(NAME study_tstar
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_study_tstar.py
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_tstar PROPERTIES LABELS unit TIMEOUT 60)
+
 # hsanalyse rejects bad input with a message naming the argument or line
 add_test(NAME analyser_bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyser/check_bad_input.sh $<TARGET_FILE:hsanalyse>)

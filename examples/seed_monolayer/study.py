@@ -93,6 +93,22 @@ def coeff_file(path, en, et, wen, wet):
         f.write(f"steel steel {en} {et}\nsteel wall {wen} {wet}\n")
 
 
+PROGRESS_S = 15    # seconds between progress lines of a running LAMMPS job
+
+
+def alpha2_peak(lag, alpha2, lo, hi):
+    """Index of t*, the interior maximum of alpha2 over the lags in [lo, hi] (above its values
+    at both ends of that window), or None when alpha2 has none there (it falls or rises
+    throughout, or peaks at an end): the same rule as hsanalyse's (hs_msd.h alpha2_peak)."""
+    win = np.flatnonzero((lag >= lo) & (lag <= hi) & np.isfinite(alpha2))
+    if len(win) < 3:
+        return None
+    k = int(win[np.argmax(alpha2[win])])
+    if win[0] < k < win[-1] and alpha2[k] > max(alpha2[win[0]], alpha2[win[-1]]):
+        return k
+    return None
+
+
 class Runner:
     def __init__(self, args):
         self.args = args
@@ -113,7 +129,19 @@ class Runner:
         for k, v in variables.items():
             cmd += ["-var", k, str(v)]
         t = time.time()
-        r = subprocess.run(cmd, cwd=rundir, capture_output=True, text=True)
+        # LAMMPS runs with -screen none: a progress line every PROGRESS_S seconds from its log
+        # (simulated time, rate, and the time left when the run's length is known), one at the end
+        p = subprocess.Popen(cmd, cwd=rundir, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True)
+        target = float(variables["T"]) if "T" in variables else None
+        while True:
+            try:
+                stdout, stderr = p.communicate(timeout=PROGRESS_S)
+                break
+            except subprocess.TimeoutExpired:
+                self.progress(deck, rundir, log, t, target, final=False)
+        self.progress(deck, rundir, log, t, target, final=True)
+        r = subprocess.CompletedProcess(cmd, p.returncode, stdout, stderr)
         if r.returncode != 0:
             path = os.path.join(rundir, log)
             tail = open(path).read().splitlines()[-3:] if os.path.exists(path) else []
@@ -123,6 +151,42 @@ class Runner:
             print(msg, flush=True)
             return None
         return time.time() - t
+
+    @staticmethod
+    def simulated(path):
+        """(first, last) simulated time of the thermo lines of a LAMMPS log, or None."""
+        if not os.path.exists(path):
+            return None
+        col, first, last = None, None, None
+        for line in open(path, errors="replace"):
+            w = line.split()
+            if w and w[0] == "Step":
+                col = w.index("Time") if "Time" in w else None
+            elif col is not None and len(w) > col and w[0].isdigit():
+                try:
+                    v = float(w[col])
+                except ValueError:
+                    continue
+                first = v if first is None else first
+                last = v
+        return None if first is None else (first, last)
+
+    def progress(self, deck, rundir, log, t0, target, final):
+        wall = time.time() - t0
+        sim = self.simulated(os.path.join(rundir, log))
+        name = f"{os.path.relpath(rundir, self.out)} ({deck})"
+        if sim is None:
+            print(f"  {name}: {'done' if final else 'setting up'} after {wall:.0f} s", flush=True)
+            return
+        done = sim[1] - sim[0]
+        rate = done / wall if wall > 0 else 0.0
+        msg = f"  {name}: {'done, ' if final else ''}{done:.3g} s simulated"
+        if target and not final:
+            msg += f" of {target:g}"
+        msg += f" in {wall:.0f} s ({rate:.3g} simulated s per second)"
+        if target and not final and rate > 0:
+            msg += f", about {max(0.0, target - done) / rate:.0f} s left"
+        print(msg, flush=True)
 
     def prepare(self, conc, seed):
         """The prepared monolayer of one concentration (reused by every run that needs it). A
@@ -211,27 +275,40 @@ class Runner:
         # cage over a few vibration cycles is strongly non-Gaussian too (alpha2 peaks at one
         # cycle), unrelated to cage breaking. The plateau: the smallest local log-log slope of
         # the MSD before t*.
+        # t* only at a genuine interior maximum of alpha2 over the window (above its values at
+        # both ends); otherwise no t* is taken (not the window's end) and the analyses at t*
+        # (van Hove, strings) are left out, said as such
         lo = max(1, int(round(self.args.tmin_star * fps)))
-        ok = (lag >= lo) & (lag <= max(lo + 1, nfr // 3))
-        k = np.argmax(np.where(ok, msd[:, 4], -np.inf))
-        tstar = int(lag[k])
-        res["tstar_s"] = float(t[k])
-        res["alpha2_peak"] = float(msd[k, 4])
+        hi = max(lo + 1, nfr // 3)
+        k = alpha2_peak(lag, msd[:, 4], lo, hi)
+        tstar = None
+        if k is not None:
+            tstar = int(lag[k])
+            res["tstar_s"] = float(t[k])
+            res["alpha2_peak"] = float(msd[k, 4])
+        else:
+            res["tstar_s"] = float("nan")
+            res["tstar_note"] = (f"no t*: alpha2 has no interior maximum between "
+                                 f"{lo * dt_frame:g} and {hi * dt_frame:g} s")
+            print(f"  {os.path.basename(d)}: {res['tstar_note']} (the van Hove function and the "
+                  f"strings at t* are not computed)", flush=True)
         pos = lag > 0
         lt, lm = np.log(t[pos]), np.log(np.maximum(msd[pos, 2], 1e-300))
         slope = np.gradient(lm, lt) if len(lt) > 2 else np.zeros_like(lt)
         sm = np.convolve(slope, np.ones(5) / 5, mode="same") if len(slope) > 5 else slope
-        upto = max(1, np.searchsorted(t[pos], 2 * t[k]))
+        upto = max(1, np.searchsorted(t[pos], 2 * t[k])) if tstar else len(sm)
         j = int(np.argmin(sm[:upto]))
         res["plateau_t_s"] = float(t[pos][j])
         res["plateau_slope"] = float(sm[j])
         res["msd_plateau_mm2"] = float(msd[pos][j, 2] * 1e6)
         i1 = np.argmin(abs(t - 1.0))
         res["msd_1s_mm2"] = float(msd[i1, 2] * 1e6)
-        self.hs(d, "vanhove.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(tstar))
-        head = open(os.path.join(d, "vanhove.txt")).readline()
-        rstar = float(head.split("r* = ")[1].split(")")[0])
-        res["rstar_mm"] = rstar * 1e3
+        rstar = 0.0
+        if tstar:
+            self.hs(d, "vanhove.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(tstar))
+            head = open(os.path.join(d, "vanhove.txt")).readline()
+            rstar = float(head.split("r* = ")[1].split(")")[0])
+            res["rstar_mm"] = rstar * 1e3
         if rstar > 0:
             self.hs(d, "strings.txt", "strings", TRAJ, "--plane", "z", "--lag",
                     str(tstar), "--rstar", repr(rstar))
@@ -420,7 +497,13 @@ def claims(rows):
     base = sorted([r for r in rows if r["study"] == "baseline"], key=lambda r: r["conc"])
 
     def trend(rs, key, x, sign):
-        if len(rs) < 2 or any(key not in r for r in rs):
+        if len(rs) < 2:
+            return None, "not run"
+        if any(key not in r for r in rs):
+            nostar = [r["run"] for r in rs if key not in r and "tstar_note" in r]
+            if nostar:
+                return None, "not resolved: no t* (alpha2 has no interior maximum) in " + \
+                    ", ".join(nostar)
             return None, "not run"
         v = [r[key] for r in rs]
         ok = sign * (v[-1] - v[0]) > 0
@@ -456,7 +539,7 @@ def write_markdown(out, rows):
             "collisions", "wall_s"]
     lines = ["# Shaken bidisperse monolayer (Murdoch et al. 2012): summary", "",
              "Every run of this study; all numbers from hsanalyse on the run's trajectory "
-             "(grain boundaries: |psi6| < 0.7, sampled once per second; t*: peak of alpha2; r*: "
+             "(grain boundaries: |psi6| < 0.7, sampled once per second; t*: interior maximum of alpha2, nan where it has none (then no van Hove function or strings); r*: "
              "last crossing of the van Hove function with its Gaussian; strings of 2 or more "
              "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
              "covered area), shaking time (s), restitution, steps to fall one diameter, "
@@ -486,7 +569,9 @@ def write_markdown(out, rows):
     lines += ["", "## The paper's qualitative claims", "", "| claim | holds | values |",
               "|---|---|---|"]
     for what, ok, vals in claims(rows):
-        lines.append(f"| {what} | {'not run' if ok is None else ('yes' if ok else 'NO')} | "
+        held = ('not resolved' if vals.startswith('not resolved') else 'not run') if ok is None \
+            else ('yes' if ok else 'NO')
+        lines.append(f"| {what} | {held} | "
                      f"{vals} |")
     open(os.path.join(out, "summary.md"), "w").write("\n".join(lines) + "\n")
     with open(os.path.join(out, "claims.csv"), "w", newline="") as f:
@@ -502,26 +587,40 @@ def run_maps(d, r):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
     fr = first_last_frames(os.path.join(d, TRAJ))
     fig, ax = plt.subplots(1, 2, figsize=(12, 5.6))
-    for a, (k, title, fname) in zip(ax, ((0, "initial positions (Fig. 4)", "psi6_first.txt"),
-                                        (-1, "end of the run (Figs. 3, 5)", "psi6_last.txt"))):
+    for a, (k, title, fname) in zip(ax, ((0, "start of shaking (cf. Fig. 4)", "psi6_first.txt"),
+                                        (-1, "end of the run (cf. Figs. 3, 5)",
+                                         "psi6_last.txt"))):
         step, rows_, cols = fr[k]
         psi = np.loadtxt(os.path.join(d, fname), ndmin=2)
         p = dict(zip(psi[:, 0].astype(int), psi[:, 1]))
         x, y = rows_[:, cols.index("x")] * 1e3, rows_[:, cols.index("y")] * 1e3
         typ = rows_[:, cols.index("type")]
-        c = [p[int(i)] for i in rows_[:, 0]]
-        sc = a.scatter(x, y, c=c, s=np.where(typ == 1, 9, 4), cmap="gray_r", vmin=0, vmax=1)
+        c = np.array([p[int(i)] for i in rows_[:, 0]])
+        # the spheres drawn to scale: circles of their radii (1.5 and 1 mm)
+        rad = np.where(typ == 1, 1.5, 1.0)
+        sc = PatchCollection([Circle((u, w), q) for u, w, q in zip(x, y, rad)], cmap="gray_r",
+                             linewidths=0.0)
+        sc.set_array(c)
+        sc.set_clim(0, 1)
+        a.add_collection(sc)
         sm = typ == 2
-        a.scatter(x[sm], y[sm], marker="x", c="red", s=10, lw=0.7, label="small (2 mm)")
+        a.add_collection(PatchCollection([Circle((u, w), 1.0) for u, w in zip(x[sm], y[sm])],
+                                         facecolors="none", edgecolors="red", linewidths=0.5))
+        a.plot([], [], "o", mfc="none", mec="red", label="small spheres (2 mm)")
+        a.set_xlim(x.min() - 2, x.max() + 2)
+        a.set_ylim(y.min() - 2, y.max() + 2)
         a.set_aspect("equal")
         a.set_xlabel("x (mm)")
         a.set_ylabel("y (mm)")
-        a.set_title(f"{r['run']}: |psi6|, {title}")
+        a.set_title(f"bond-orientational order |psi6|, {title}\n({r['run']})", fontsize=10)
         a.legend(loc="upper right", fontsize=7)
-    fig.colorbar(sc, ax=ax, shrink=0.8, label="|psi6| (grain boundary < 0.7)")
-    fig.savefig(os.path.join(d, "psi6_maps.png"), dpi=110)
+    fig.colorbar(sc, ax=ax, shrink=0.8, label="|psi6| (grain boundary: < 0.7)")
+    fig.savefig(os.path.join(d, "psi6_maps.png"), dpi=300)
     plt.close(fig)
 
 
@@ -539,21 +638,23 @@ def plots(out, rows):
                        yerr=[100 * r["gb_coverage_std"] for r in base], fmt="o-")
         ax[0].set_xlabel("small-particle concentration (% of covered area)")
         ax[0].set_ylabel("grain-boundary coverage (%)")
-        ax[0].set_title("Fig. 6")
+        ax[0].set_title("grain-boundary coverage against concentration (cf. Fig. 6)\n"
+                        "error bars: std over time", fontsize=9)
         ax[1].errorbar(c, [r.get("strings_ge2_per_frame", np.nan) for r in base],
                        yerr=[r.get("strings_ge2_sem", 0) for r in base], fmt="o-")
-        ax[1].set_xlabel("small-particle concentration (%)")
+        ax[1].set_xlabel("small-particle concentration (% of covered area)")
         ax[1].set_ylabel("strings (>= 2 particles) per frame")
-        ax[1].set_title("Fig. 9")
+        ax[1].set_title("strings per frame against concentration (cf. Fig. 9)\n"
+                        "error bars: standard error over frames", fontsize=9)
         ax[2].plot(c, [r.get("string_len_ge2", np.nan) for r in base], "o-", label=">= 2")
         ax[2].plot(c, [r.get("string_len_number", np.nan) for r in base], "s--",
                    label="with single particles")
-        ax[2].set_xlabel("small-particle concentration (%)")
+        ax[2].set_xlabel("small-particle concentration (% of covered area)")
         ax[2].set_ylabel("mean string length (particles)")
-        ax[2].set_title("Fig. 10")
+        ax[2].set_title("mean string length against concentration (cf. Fig. 10)", fontsize=9)
         ax[2].legend()
         fig.tight_layout()
-        fig.savefig(os.path.join(out, "concentration.png"), dpi=110)
+        fig.savefig(os.path.join(out, "concentration.png"), dpi=300)
         plt.close(fig)
 
     def is_case(r, case):
@@ -578,15 +679,16 @@ def plots(out, rows):
                      f"{r['wall_et']}")
             ax[0].loglog(t, m[:, 2] * 1e6, label=label)
             ax[1].semilogx(t, m[:, 4], label=r["run"])
-        ax[0].set_xlabel("lag (s)")
-        ax[0].set_ylabel("MSD (mm^2)")
+        ax[0].set_xlabel("lag time (s)")
+        ax[0].set_ylabel("mean-squared displacement (mm^2)")
         ax[0].set_title("MSD over all time origins: " + title, fontsize=9)
         ax[0].legend(fontsize=6)
-        ax[1].set_xlabel("lag (s)")
-        ax[1].set_ylabel("alpha2 (2d)")
-        ax[1].set_title("non-Gaussian parameter: its peak is t*")
+        ax[1].set_xlabel("lag time (s)")
+        ax[1].set_ylabel("non-Gaussian parameter alpha2 (2d)")
+        ax[1].set_title("non-Gaussian parameter: its interior maximum is t*", fontsize=9)
+        ax[1].legend(fontsize=6)
         fig.tight_layout()
-        fig.savefig(os.path.join(out, fname), dpi=110)
+        fig.savefig(os.path.join(out, fname), dpi=300)
         plt.close(fig)
 
     for study, key, label, fname in (("gravity", "g", "external gravity (g)", "gravity.png"),
@@ -603,11 +705,13 @@ def plots(out, rows):
         for a in ax:
             a.set_xscale("log")
             a.set_xlabel(label)
-        ax[0].set_ylabel("strings per frame")
-        ax[1].set_ylabel("mean string length")
-        fig.suptitle("Fig. 11" if study == "gravity" else "Fig. 12")
+        ax[0].set_ylabel("strings (>= 2 particles) per frame")
+        ax[1].set_ylabel("mean string length (particles)")
+        fig.suptitle(("strings against external gravity (cf. Fig. 11)" if study == "gravity"
+                      else "strings against particle density, self-gravity (cf. Fig. 12)") +
+                     "; error bars: standard error over frames", fontsize=10)
         fig.tight_layout()
-        fig.savefig(os.path.join(out, fname), dpi=110)
+        fig.savefig(os.path.join(out, fname), dpi=300)
         plt.close(fig)
 
 
