@@ -43,7 +43,7 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 5;
   if (strcmp(arg[3], "file") == 0) {
     if (narg < 8) utils::missing_cmd_args(FLERR, cmd + " file", error);
-    PairHardsphere::lookup(lmp, arg[4], arg[5], arg[6], wall->en, wall->et);
+    PairHardsphere::lookup(lmp, arg[4], arg[5], arg[6], wall->en, wall->et, &wall->mu);
     iarg = 7;
   } else {
     wall->en = utils::numeric(FLERR, arg[3], false, lmp);
@@ -233,6 +233,16 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, iarg + 1, "Fix wall/hardsphere start = {} must be a finite time", start);
       has_start = true;
       start_arg = iarg + 1;
+      iarg += 2;
+    } else if (kw == "mu") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " mu", error);
+      if (!utils::is_double(arg[iarg + 1]))
+        error->all(FLERR, iarg + 1, "Fix wall/hardsphere mu = {} is not a number: it must be >= 0",
+                   arg[iarg + 1]);
+      wall->mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(wall->mu >= 0.0) || !std::isfinite(wall->mu))
+        error->all(FLERR, iarg + 1, "Fix wall/hardsphere mu = {} must be >= 0 and finite",
+                   wall->mu);
       iarg += 2;
     } else if (kw == "rest") {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " rest", error);

@@ -13,9 +13,18 @@
 // momentum about the contact point, and dissipates
 //   (mu/2) [ (1 - e_n^2) u_n^2 + (2/7) (1 - e_t^2) u_t^2 ].
 // With spin off (e_t = 1 everywhere), the angular terms are skipped.
+//
+// Coulomb friction (Walton's three-parameter model, Walton & Braun 1986): with a friction
+// coefficient mu_f, the tangential impulse that e_t asks for is capped at mu_f times the normal
+// impulse; beyond the cap the contact slides, u_t' = beta u_t with
+//   beta = 1 - (7/2) mu_f (1 + e_n) |u_n| / |u_t|  (> e_t),
+// and the loss is that of e_t replaced by beta. mu_f = infinity (the default) is no cap: the
+// arithmetic of the model without friction, to the last bit.
 
 #ifndef HS_COLLISION_H
 #define HS_COLLISION_H
+
+#include <limits>
 
 namespace HardSphere {
 
@@ -28,13 +37,15 @@ struct CollisionResult {
 // Two spheres. v1, v2, w1, w2 are updated in place; w1 and w2 may be null when spin is false.
 CollisionResult collide_spheres(const double *n, double m1, double m2, double r1, double r2,
                                 double *v1, double *v2, double *w1, double *w2, double en,
-                                double et, bool spin);
+                                double et, bool spin,
+                                double friction = std::numeric_limits<double>::infinity());
 
 // A sphere (body 1) against a wall of infinite mass. n points from the sphere centre to the wall
 // contact point; vwall is the velocity of the wall's material point at the contact (translation,
 // oscillation, rotation). w may be null when spin is false.
 CollisionResult collide_wall(const double *n, double m, double r, double *v, double *w,
-                             const double *vwall, double en, double et, bool spin);
+                             const double *vwall, double en, double et, bool spin,
+                             double friction = std::numeric_limits<double>::infinity());
 
 }    // namespace HardSphere
 

@@ -29,6 +29,8 @@ namespace HardSphere {
 namespace {
   // floor of a window count: non-negative and far below 2^63 in practice, where truncation is
   // the floor and needs no rounding-mode dance (SSE2 has no floor instruction)
+  constexpr double INF = std::numeric_limits<double>::infinity();
+
   inline double count_floor(double x)
   {
     return x >= 0.0 && x < 9e18 ? static_cast<double>(static_cast<int64_t>(x)) : std::floor(x);
@@ -711,8 +713,9 @@ void EventEngine::collide(int i, StepStats &st)
       wa[d] = w[3 * a + d];
       wb[d] = w[3 * b + d];
     }
-  CollisionResult res = collide_spheres(nrm, mass[a], mass[b], radius[a], radius[b], va, vb,
-                                        spin ? wa : nullptr, spin ? wb : nullptr, en, et, spin);
+  CollisionResult res =
+      collide_spheres(nrm, mass[a], mass[b], radius[a], radius[b], va, vb, spin ? wa : nullptr,
+                      spin ? wb : nullptr, en, et, spin, spin ? coeffs_->friction(ta, tb) : INF);
   if (tally) {
     st.dissipated += res.dissipated;
     st.collisions++;

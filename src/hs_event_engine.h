@@ -52,6 +52,7 @@
 #include "hs_small_list.h"
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace HardSphere {
@@ -63,15 +64,19 @@ struct CoeffTable {
   // 1: the type pair collides as hard spheres; 0: it never does (another pair style of a
   // pair_style hybrid owns it: its spheres meet through that style's forces only)
   std::vector<unsigned char> hard;
+  // Coulomb friction coefficient (Walton's model, hs_collision.h); infinity: no cap
+  std::vector<double> mu;
   void resize(int n)
   {
     ntypes = n;
     en.assign((n + 1) * (n + 1), 1.0);
     et.assign((n + 1) * (n + 1), 1.0);
     hard.assign((n + 1) * (n + 1), 1);
+    mu.assign((n + 1) * (n + 1), std::numeric_limits<double>::infinity());
   }
   double e_n(int i, int j) const { return en[i * (ntypes + 1) + j]; }
   double e_t(int i, int j) const { return et[i * (ntypes + 1) + j]; }
+  double friction(int i, int j) const { return mu[i * (ntypes + 1) + j]; }
   bool collides(int i, int j) const { return hard[i * (ntypes + 1) + j] != 0; }
   bool any_rough() const;    // over the pairs that collide
   bool all_hard() const;

@@ -798,7 +798,7 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
   if (e_n * un < vsep) e_n = vsep / un;    // may exceed 1: lifts a slow sphere to vsep
   const bool spin = c.spin && e_t != 1.0;
   const CollisionResult res =
-      collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin);
+      collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin, mu);
   out.dissipated = res.dissipated;
   if (!c.tally) return out;
   hits_step[which] += 1.0;

@@ -32,6 +32,7 @@
 #include "hs_wall_motion.h"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace HardSphere {
@@ -58,7 +59,8 @@ class Wall : public EventSource {
   WallMotion motion;
   double origin = 0.0;    // absolute time at which the motion starts
   double en = 1.0, et = 1.0;
-  double rest = 1e-4;          // rest-height guard h / R
+  double mu = std::numeric_limits<double>::infinity();    // Coulomb friction (none: no cap)
+  double rest = 1e-4;                                     // rest-height guard h / R
   double tol = 1e-12;          // contact tolerance of the bounded search, in sphere radii
   double behind_tol = 1e-9;    // a sphere more than this (in radii) behind a surface is reported
   static constexpr double MIN_HOP = 1e-9;    // rest guard height at least this (in radii)

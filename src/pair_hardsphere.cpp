@@ -24,14 +24,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 using namespace LAMMPS_NS;
 
+static constexpr double INF = std::numeric_limits<double>::infinity();
+
 /* ---------------------------------------------------------------------- */
 
 PairHardsphere::PairHardsphere(LAMMPS *lmp) :
-    Pair(lmp), e_n(nullptr), e_t(nullptr), maxrad(nullptr), maxrad_all(0.0),
+    Pair(lmp), e_n(nullptr), e_t(nullptr), mu(nullptr), maxrad(nullptr), maxrad_all(0.0),
     table_(new HardSphere::CoeffTable)
 {
   single_enable = 0;
@@ -47,6 +50,7 @@ PairHardsphere::~PairHardsphere()
     memory->destroy(cutsq);
     memory->destroy(e_n);
     memory->destroy(e_t);
+    memory->destroy(mu);
     delete[] maxrad;
   }
   delete table_;
@@ -71,6 +75,9 @@ void PairHardsphere::allocate()
   memory->create(cutsq, np1, np1, "pair:cutsq");
   memory->create(e_n, np1, np1, "pair:e_n");
   memory->create(e_t, np1, np1, "pair:e_t");
+  memory->create(mu, np1, np1, "pair:mu");
+  for (int i = 0; i < np1; i++)
+    for (int j = 0; j < np1; j++) mu[i][j] = INF;
   maxrad = new double[np1];
   for (int i = 0; i < np1; i++) maxrad[i] = 0.0;
 }
@@ -82,7 +89,7 @@ void PairHardsphere::settings(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I J e_n e_t
+   pair_coeff I J e_n e_t [mu]
    pair_coeff * * file.hardsphere name_1 ... name_ntypes
 ------------------------------------------------------------------------- */
 
@@ -95,7 +102,7 @@ void PairHardsphere::coeff(int narg, char **arg)
   // a number) is the numeric form, whose values utils::numeric checks
   const bool stars = strcmp(arg[0], "*") == 0 && strcmp(arg[1], "*") == 0;
   const bool file_form =
-      stars && !utils::is_double(arg[2]) && !(narg == 4 && utils::is_double(arg[3]));
+      stars && !utils::is_double(arg[2]) && !(narg >= 4 && utils::is_double(arg[3]));
   if (file_form) {
     if (narg != 3 + atom->ntypes)
       error->all(FLERR,
@@ -106,10 +113,10 @@ void PairHardsphere::coeff(int narg, char **arg)
     return;
   }
 
-  if (narg != 4)
+  if (narg != 4 && narg != 5)
     error->all(FLERR,
-               "Incorrect number of args for pair_coeff hardsphere: expected I J e_n e_t, got "
-               "{} arguments",
+               "Incorrect number of args for pair_coeff hardsphere: expected I J e_n e_t [mu], "
+               "got {} arguments",
                narg);
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
@@ -122,6 +129,15 @@ void PairHardsphere::coeff(int narg, char **arg)
                arg[3]);
   const double en = utils::numeric(FLERR, arg[2], false, lmp);
   const double et = utils::numeric(FLERR, arg[3], false, lmp);
+  double fr = INF;
+  if (narg == 5) {
+    if (!utils::is_double(arg[4]))
+      error->all(FLERR, 4, "Pair_coeff hardsphere mu = {} is not a number: it must be >= 0",
+                 arg[4]);
+    fr = utils::numeric(FLERR, arg[4], false, lmp);
+    if (!(fr >= 0.0) || !std::isfinite(fr))
+      error->all(FLERR, 4, "Pair_coeff hardsphere mu = {} is out of range: it must be >= 0", fr);
+  }
   if (en < 0.0 || en > 1.0)
     error->all(FLERR, 2, "Pair_coeff hardsphere e_n = {} is out of range: it must be in [0, 1]",
                en);
@@ -134,6 +150,7 @@ void PairHardsphere::coeff(int narg, char **arg)
     for (int j = MAX(jlo, i); j <= jhi; j++) {
       e_n[i][j] = en;
       e_t[i][j] = et;
+      mu[i][j] = fr;
       setflag[i][j] = 1;
       count++;
     }
@@ -141,12 +158,12 @@ void PairHardsphere::coeff(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   parameter file: lines "material1 material2 e_n e_t"; '#' starts a comment
+   parameter file: lines "material1 material2 e_n e_t [mu]"; '#' starts a comment
 ------------------------------------------------------------------------- */
 
 void PairHardsphere::read_entries(
     LAMMPS *lmp, const char *file,
-    std::map<std::pair<std::string, std::string>, std::pair<double, double>> &entries,
+    std::map<std::pair<std::string, std::string>, std::array<double, 3>> &entries,
     std::string &errmsg)
 {
   try {
@@ -158,12 +175,16 @@ void PairHardsphere::read_entries(
       std::string m2 = values.next_string();
       const double en = values.next_double();
       const double et = values.next_double();
+      const double fr = values.has_next() ? values.next_double() : INF;
       if (en < 0.0 || en > 1.0 || et < -1.0 || et > 1.0)
         errmsg = fmt::format("Hardsphere parameter file {}: e_n = {} must be in [0, 1] and "
                              "e_t = {} in [-1, 1] for {} {}",
                              file, en, et, m1, m2);
-      entries[{m1, m2}] = {en, et};
-      entries[{m2, m1}] = {en, et};
+      if (!(fr >= 0.0))
+        errmsg = fmt::format("Hardsphere parameter file {}: mu = {} must be >= 0 for {} {}", file,
+                             fr, m1, m2);
+      entries[{m1, m2}] = {en, et, fr};
+      entries[{m2, m1}] = {en, et, fr};
     }
   } catch (std::exception &e) {
     errmsg = fmt::format("Cannot read hardsphere parameter file {}: {}", file, e.what());
@@ -171,22 +192,20 @@ void PairHardsphere::read_entries(
 }
 
 bool PairHardsphere::lookup(LAMMPS *lmp, const char *file, const std::string &m1,
-                            const std::string &m2, double &en, double &et)
+                            const std::string &m2, double &en, double &et, double *mu)
 {
   std::string errmsg;
-  double v[2] = {0.0, 0.0};
+  double v[3] = {0.0, 0.0, INF};
   if (lmp->comm->me == 0) {
-    std::map<std::pair<std::string, std::string>, std::pair<double, double>> entries;
+    std::map<std::pair<std::string, std::string>, std::array<double, 3>> entries;
     read_entries(lmp, file, entries, errmsg);
     if (errmsg.empty()) {
       auto it = entries.find({m1, m2});
       if (it == entries.end())
         errmsg = fmt::format("Hardsphere parameter file {} has no entry for materials {} {}", file,
                              m1, m2);
-      else {
-        v[0] = it->second.first;
-        v[1] = it->second.second;
-      }
+      else
+        for (int k = 0; k < 3; k++) v[k] = it->second[k];
     }
   }
   int len = errmsg.size();
@@ -196,9 +215,10 @@ bool PairHardsphere::lookup(LAMMPS *lmp, const char *file, const std::string &m1
     MPI_Bcast(&errmsg[0], len, MPI_CHAR, 0, lmp->world);
     lmp->error->all(FLERR, errmsg);
   }
-  MPI_Bcast(v, 2, MPI_DOUBLE, 0, lmp->world);
+  MPI_Bcast(v, 3, MPI_DOUBLE, 0, lmp->world);
   en = v[0];
   et = v[1];
+  if (mu && v[2] < INF) *mu = v[2];
   return true;
 }
 
@@ -206,10 +226,10 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
 {
   // rank 0 reads and looks up; errors are broadcast so that every rank stops cleanly
   const int ntypes = atom->ntypes;
-  std::vector<double> vals(2 * (ntypes + 1) * (ntypes + 1), -2.0);
+  std::vector<double> vals(3 * (ntypes + 1) * (ntypes + 1), -2.0);
   std::string errmsg;
   if (comm->me == 0) {
-    std::map<std::pair<std::string, std::string>, std::pair<double, double>> entries;
+    std::map<std::pair<std::string, std::string>, std::array<double, 3>> entries;
     read_entries(lmp, file, entries, errmsg);
     for (int i = 1; i <= ntypes && errmsg.empty(); i++)
       for (int j = i; j <= ntypes && errmsg.empty(); j++) {
@@ -220,8 +240,7 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
                                file, names[i - 1], names[j - 1]);
           break;
         }
-        vals[2 * (i * (ntypes + 1) + j)] = it->second.first;
-        vals[2 * (i * (ntypes + 1) + j) + 1] = it->second.second;
+        for (int k = 0; k < 3; k++) vals[3 * (i * (ntypes + 1) + j) + k] = it->second[k];
       }
   }
   int len = errmsg.size();
@@ -234,10 +253,11 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
   MPI_Bcast(vals.data(), vals.size(), MPI_DOUBLE, 0, world);
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
-      const double en = vals[2 * (i * (ntypes + 1) + j)];
+      const double en = vals[3 * (i * (ntypes + 1) + j)];
       if (en < -1.0) continue;
       e_n[i][j] = en;
-      e_t[i][j] = vals[2 * (i * (ntypes + 1) + j) + 1];
+      e_t[i][j] = vals[3 * (i * (ntypes + 1) + j) + 1];
+      mu[i][j] = vals[3 * (i * (ntypes + 1) + j) + 2];
       setflag[i][j] = 1;
     }
 }
@@ -296,6 +316,7 @@ double PairHardsphere::init_one(int i, int j)
                  "mixed: set {} {} and {} {} or the pair itself",
                  i, j, i, i, j, j);
     const double ni = e_n[i][i], nj = e_n[j][j], ti = e_t[i][i], tj = e_t[j][j];
+    const double fi = mu[i][i], fj = mu[j][j];
     if (mix_flag == ARITHMETIC) {
       e_n[i][j] = 0.5 * (ni + nj);
       e_t[i][j] = 0.5 * (ti + tj);
@@ -304,9 +325,16 @@ double PairHardsphere::init_one(int i, int j)
       e_t[i][j] = (ti * tj >= 0.0) ? ((ti < 0.0 || tj < 0.0) ? -1.0 : 1.0) * sqrt(ti * tj)
                                    : 0.5 * (ti + tj);
     }
+    // friction: mixed like e_n when both types give one, the one given otherwise (none given:
+    // no cap)
+    if (fi < INF && fj < INF)
+      mu[i][j] = mix_flag == ARITHMETIC ? 0.5 * (fi + fj) : sqrt(fi * fj);
+    else
+      mu[i][j] = fi < INF ? fi : fj;
   }
   e_n[j][i] = e_n[i][j];
   e_t[j][i] = e_t[i][j];
+  mu[j][i] = mu[i][j];
 
   // keep the engine's table in sync
   const int ntypes = atom->ntypes;
@@ -314,6 +342,7 @@ double PairHardsphere::init_one(int i, int j)
   table_->en[i * (ntypes + 1) + j] = table_->en[j * (ntypes + 1) + i] = e_n[i][j];
   table_->et[i * (ntypes + 1) + j] = table_->et[j * (ntypes + 1) + i] = e_t[i][j];
   table_->hard[i * (ntypes + 1) + j] = table_->hard[j * (ntypes + 1) + i] = 1;
+  table_->mu[i * (ntypes + 1) + j] = table_->mu[j * (ntypes + 1) + i] = mu[i][j];
 
   double cut = maxrad[i] + maxrad[j];
   if (cut <= 0.0) cut = 2.0 * maxrad_all;    // type not present yet
@@ -331,6 +360,7 @@ void PairHardsphere::write_restart(FILE *fp)
       if (setflag[i][j]) {
         fwrite(&e_n[i][j], sizeof(double), 1, fp);
         fwrite(&e_t[i][j], sizeof(double), 1, fp);
+        fwrite(&mu[i][j], sizeof(double), 1, fp);
       }
     }
 }
@@ -348,9 +378,11 @@ void PairHardsphere::read_restart(FILE *fp)
         if (me == 0) {
           utils::sfread(FLERR, &e_n[i][j], sizeof(double), 1, fp, nullptr, error);
           utils::sfread(FLERR, &e_t[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &mu[i][j], sizeof(double), 1, fp, nullptr, error);
         }
         MPI_Bcast(&e_n[i][j], 1, MPI_DOUBLE, 0, world);
         MPI_Bcast(&e_t[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&mu[i][j], 1, MPI_DOUBLE, 0, world);
       }
     }
 }
@@ -368,14 +400,21 @@ void PairHardsphere::read_restart_settings(FILE *fp)
 
 void PairHardsphere::write_data(FILE *fp)
 {
-  for (int i = 1; i <= atom->ntypes; i++) fprintf(fp, "%d %g %g\n", i, e_n[i][i], e_t[i][i]);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    fprintf(fp, "%d %g %g", i, e_n[i][i], e_t[i][i]);
+    if (mu[i][i] < INF) fprintf(fp, " %g", mu[i][i]);
+    fprintf(fp, "\n");
+  }
 }
 
 void PairHardsphere::write_data_all(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++)
-      fprintf(fp, "%d %d %g %g\n", i, j, e_n[i][j], e_t[i][j]);
+    for (int j = i; j <= atom->ntypes; j++) {
+      fprintf(fp, "%d %d %g %g", i, j, e_n[i][j], e_t[i][j]);
+      if (mu[i][j] < INF) fprintf(fp, " %g", mu[i][j]);
+      fprintf(fp, "\n");
+    }
 }
 
 void *PairHardsphere::extract(const char *str, int &dim)
@@ -383,5 +422,6 @@ void *PairHardsphere::extract(const char *str, int &dim)
   dim = 2;
   if (strcmp(str, "e_n") == 0) return (void *) e_n;
   if (strcmp(str, "e_t") == 0) return (void *) e_t;
+  if (strcmp(str, "mu") == 0) return (void *) mu;
   return nullptr;
 }

@@ -14,6 +14,7 @@ PairStyle(hardsphere,PairHardsphere);
 
 #include "pair.h"
 
+#include <array>
 #include <map>
 #include <string>
 #include <utility>
@@ -48,6 +49,7 @@ class PairHardsphere : public Pair {
 
  protected:
   double **e_n, **e_t;
+  double **mu;       // Coulomb friction coefficient (infinity: none given, no cap)
   double *maxrad;    // per type maximum radius (atoms, fix pour/deposit)
   double maxrad_all;
   HardSphere::CoeffTable *table_;
@@ -56,13 +58,14 @@ class PairHardsphere : public Pair {
   void read_file(const char *file, int narg, char **names);
   static void
   read_entries(class LAMMPS *, const char *file,
-               std::map<std::pair<std::string, std::string>, std::pair<double, double>> &entries,
+               std::map<std::pair<std::string, std::string>, std::array<double, 3>> &entries,
                std::string &errmsg);
 
  public:
-  // e_n and e_t of a material pair from a parameter file (read on rank 0, errors on all ranks)
+  // e_n, e_t and (when the file gives it, and mu is not null) the friction coefficient of a
+  // material pair from a parameter file (read on rank 0, errors on all ranks)
   static bool lookup(class LAMMPS *, const char *file, const std::string &m1, const std::string &m2,
-                     double &en, double &et);
+                     double &en, double &et, double *mu = nullptr);
 };
 
 }    // namespace LAMMPS_NS

@@ -602,3 +602,30 @@ TEST_F(FixTest, SkinFarLargerThanSpheresWarns)
               std::string::npos)
         << text;
 }
+
+// Pair friction through the integrator (pair_coeff's mu): an oblique collision of two unit
+// spheres with e_t = 0 slides under a small mu (Walton): u_t' = beta u_t with beta = 1 - (7/2)
+// mu (1 + e_n) |u_n| / |u_t| = 0.6267, u_n' = -e_n u_n.
+TEST_F(FixTest, PairFrictionSlidesObliqueCollision)
+{
+  const double en = 0.6, mu = 0.05;
+  open_box();
+  commands({"create_atoms 1 single 0 0 0", "create_atoms 1 single 3 0.6 0",
+            "set group all diameter 1.0", "set group all mass 1.0", "velocity all set 0 0 0",
+            "set atom 1 vx 1.0", "pair_style hardsphere",
+            fmt::format("pair_coeff 1 1 {} 0.0 {}", en, mu), "fix hs all nve/hardsphere",
+            "timestep 4.0", "run 1"});
+  ASSERT_EQ(fixvec(2), 1.0);
+  auto s = global_state(lmp);
+  const double n[3] = {0.8, 0.6, 0.0};    // they touch at t = 2.2
+  const double u0[3] = {1.0, 0.0, 0.0}, un0 = 0.8;
+  const double ut0[3] = {u0[0] - un0 * n[0], u0[1] - un0 * n[1], 0.0};    // |u_t| = 0.6
+  const double beta = 1.0 - 3.5 * mu * (1.0 + en) * un0 / 0.6;
+  double rw[3], c[3], u1[3];
+  for (int k = 0; k < 3; k++) rw[k] = 0.5 * s[6 + k] + 0.5 * s[15 + k];
+  cross(rw, n, c);
+  for (int k = 0; k < 3; k++) u1[k] = s[3 + k] - s[12 + k] + c[k];
+  const double un1 = dot(u1, n);
+  EXPECT_NEAR(un1, -en * un0, 1e-13);
+  for (int k = 0; k < 3; k++) EXPECT_NEAR(u1[k] - un1 * n[k], beta * ut0[k], 1e-13);
+}

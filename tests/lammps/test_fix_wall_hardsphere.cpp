@@ -583,3 +583,32 @@ TEST_F(WallTest, ZeroGapOnAFloorHolds)
     }
   }
 }
+
+// A sphere sliding onto a floor with wall friction mu (Walton): where the sticking impulse that
+// e_t = 0 asks for, (2/7) m vx, exceeds mu times the normal one, mu m (1 + e_n) |vz|, the
+// sphere slides: vx' = vx - mu (1 + e_n) |vz| and omega_y = (5/2) mu (1 + e_n) |vz| / R; with
+// a larger mu it sticks (vx' = 5 vx / 7), as without friction.
+TEST_F(WallTest, FrictionalFloorSlidesOrSticks)
+{
+  const double R = 0.25, vx = 0.5, en = 0.5, vz = std::sqrt(1.5);    // falls 0.75 under g = 1
+  for (const double mu : {0.05, 0.5}) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -5 5 -5 5 -1 3",
+              "create_box 1 b", "create_atoms 1 single 0 0 1 units box", "set type 1 diameter 0.5",
+              "set type 1 density 1.0", fmt::format("velocity all set {} 0 0", vx),
+              "pair_style hardsphere", "pair_coeff 1 1 1.0 1.0",
+              "fix hs all nve/hardsphere gravity 0 0 -1",
+              fmt::format("fix floor all wall/hardsphere {} 0.0 plane 0 0 0 0 0 1 mu {}", en, mu),
+              "timestep 0.01", "run 200"});
+    ASSERT_EQ(fixvec("floor", 2), 1.0) << mu;
+    auto s = global_state(lmp);
+    const double jt = mu * (1.0 + en) * vz;    // per unit mass
+    const bool slides = jt < 2.0 / 7.0 * vx;
+    EXPECT_EQ(slides, mu == 0.05);
+    EXPECT_NEAR(s[3], slides ? vx - jt : 5.0 / 7.0 * vx, 1e-12) << mu;
+    EXPECT_NEAR(s[7], slides ? 2.5 * jt / R : 5.0 / 7.0 * vx / R, 1e-12) << mu;
+  }
+  EXPECT_LMP_ERROR("mu = -1 must be >= 0",
+                   command("fix f2 all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu -1"));
+}

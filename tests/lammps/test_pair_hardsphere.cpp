@@ -2,12 +2,15 @@
 
 #include "hs_testing.h"
 
+#include "comm.h"
 #include "fix.h"
 #include "force.h"
 #include "modify.h"
 #include "pair.h"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace {
 
@@ -75,7 +78,7 @@ TEST_F(PairTest, BadInput)
   EXPECT_LMP_ERROR("e_n = -0.1 is out of range", command("pair_coeff 1 1 -0.1 1.0"));
   EXPECT_LMP_ERROR("e_t = -2 is out of range", command("pair_coeff 1 1 0.5 -2"));
   EXPECT_LMP_ERROR("expected I J e_n e_t", command("pair_coeff 1 1 0.5"));
-  EXPECT_LMP_ERROR("expected I J e_n e_t", command("pair_coeff 1 1 0.5 0.5 0.5"));
+  EXPECT_LMP_ERROR("expected I J e_n e_t", command("pair_coeff 1 1 0.5 0.5 0.5 0.5"));
   EXPECT_LMP_ERROR("Numeric index 3 is out of bounds", command("pair_coeff 1 3 0.5 0.5"));
   EXPECT_LMP_ERROR("unexpected argument", command("pair_style hardsphere 2.5"));
   // values that are not numbers are named as such (not taken for a parameter file)
@@ -159,4 +162,52 @@ TEST_F(PairTest, HybridOverlayOnOnePairIsAnError)
             "pair_coeff 2 2 granular hooke 1000.0 0.0 tangential linear_nohistory 0.0 0.0",
             "fix hs all nve/hardsphere"});
   EXPECT_LMP_ERROR("gives type pair 2 2 to hardsphere and to another style", command("run 0"));
+}
+
+// The optional Coulomb friction coefficient: pair_coeff's fifth value, a parameter file's fifth
+// column, mixing (like e_n when both types give one, the one given otherwise, none: no cap),
+// restart files, and its bad values.
+TEST_F(PairTest, FrictionCoefficients)
+{
+  box(3);
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::string file = "hs_pair_mu_" + std::to_string(nprocs()) + ".rst";
+  commands({"pair_style hardsphere", "pair_coeff 1 1 0.5 0.9 0.4", "pair_coeff 2 2 0.8 0.5 0.1",
+            "pair_coeff 3 3 0.7 0.5", "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0",
+            "fix hs all nve/hardsphere", "run 0"});
+  EXPECT_DOUBLE_EQ(coeff("mu", 1, 1), 0.4);
+  EXPECT_NEAR(coeff("mu", 1, 2), std::sqrt(0.04), 1e-15);
+  EXPECT_DOUBLE_EQ(coeff("mu", 1, 3), 0.4);
+  EXPECT_EQ(coeff("mu", 3, 3), inf);
+  command("write_restart " + file);
+  destroy();
+  create();
+  commands({"read_restart " + file, "fix hs all nve/hardsphere", "run 0"});
+  EXPECT_DOUBLE_EQ(coeff("mu", 2, 2), 0.1);
+  EXPECT_NEAR(coeff("mu", 2, 1), 0.2, 1e-15);
+  EXPECT_EQ(coeff("mu", 3, 3), inf);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (lmp->comm->me == 0) std::remove(file.c_str());
+  // a parameter file with a friction column
+  const std::string pot = "hs_pair_mu_" + std::to_string(nprocs()) + ".hardsphere";
+  if (lmp->comm->me == 0) {
+    FILE *fp = fopen(pot.c_str(), "w");
+    fprintf(fp, "# m1 m2 e_n e_t mu\nglass glass 0.9 0.3 0.25\nglass steel 0.8 0.4\n"
+                "steel steel 0.5 0.9 0.1\n");
+    fclose(fp);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  destroy();
+  create();
+  box(2);
+  commands({"pair_style hardsphere", "pair_coeff * * " + pot + " glass steel"});
+  EXPECT_DOUBLE_EQ(coeff("mu", 1, 1), 0.25);
+  EXPECT_DOUBLE_EQ(coeff("mu", 2, 2), 0.1);
+  EXPECT_EQ(coeff("mu", 1, 2), inf);
+  EXPECT_LMP_ERROR("mu = -0.1 is out of range: it must be >= 0",
+                   command("pair_coeff 1 1 0.5 0.5 -0.1"));
+  EXPECT_LMP_ERROR("mu = abc is not a number", command("pair_coeff 1 1 0.5 0.5 abc"));
+  EXPECT_LMP_ERROR("expected I J e_n e_t \\[mu\\]", command("pair_coeff 1 1 0.5 0.5 0.1 0.2"));
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (lmp->comm->me == 0) std::remove(pot.c_str());
 }

@@ -152,3 +152,91 @@ TEST(Collision, WallInfiniteMass)
       for (int k = 0; k < 3; k++) EXPECT_NEAR(L1[k], L0[k], 1e-13);
     }
 }
+
+// Coulomb friction (Walton's model): an oblique collision whose sticking impulse would exceed
+// mu_f times the normal one slides, with u_t' = beta u_t, beta = 1 - (7/2) mu_f (1 + e_n) |u_n| /
+// |u_t|, |J_t| = mu_f |J_n|; momentum and each body's angular momentum about the contact point
+// are conserved and the loss is that of e_t = beta. A cap that the impulse does not reach
+// changes nothing (the same bits as without friction), and mu_f = 0 leaves u_t as it is.
+TEST(Collision, CoulombFrictionCapsTheTangentialImpulse)
+{
+  const double n[3] = {0.6, 0.8, 0.0};    // from body 1 to body 2
+  const double en = 0.5, et = 0.0;
+  auto bodies = [&](Body &a, Body &b) {
+    a = {1.0, 0.5, {0, 0, 0}, {1.0, 0.2, 0.7}, {0.3, -0.5, 2.0}};
+    b = {2.5, 0.8, {1.3 * n[0], 1.3 * n[1], 0.0}, {-0.4, -0.9, 0.1}, {-1.0, 0.4, 0.7}};
+  };
+  auto contact_u = [&](const Body &a, const Body &b, double *u) {
+    const double p[3] = {a.x[0] + a.r * n[0], a.x[1] + a.r * n[1], a.x[2] + a.r * n[2]};
+    double ua[3], ub[3];
+    point_velocity(a, p, ua);
+    point_velocity(b, p, ub);
+    for (int k = 0; k < 3; k++) u[k] = ua[k] - ub[k];
+  };
+  Body a, b;
+  bodies(a, b);
+  double u0[3];
+  contact_u(a, b, u0);
+  const double un0 = dot3(u0, n);
+  double ut0[3];
+  for (int k = 0; k < 3; k++) ut0[k] = u0[k] - un0 * n[k];
+  const double ut0m = std::sqrt(dot3(ut0, ut0)), red = a.m * b.m / (a.m + b.m);
+  ASSERT_GT(un0, 0.0);    // approaching: u = v1 - v2 along n, from body 1 to body 2
+  // the mu_f at which the sticking impulse (2/7) red (1 - e_t) |u_t| is just reached
+  const double mu_stick = (2.0 / 7.0) * (1.0 - et) * ut0m / ((1.0 + en) * std::fabs(un0));
+  {
+    const double mf = 0.3 * mu_stick;
+    const double p[3] = {a.r * n[0], a.r * n[1], 0.0};
+    double La0[3], Lb0[3];
+    ang_mom(a, p, La0);
+    ang_mom(b, p, Lb0);
+    const double E0 = kinetic(a) + kinetic(b);
+    const CollisionResult res =
+        collide_spheres(n, a.m, b.m, a.r, b.r, a.v, b.v, a.w, b.w, en, et, true, mf);
+    double u1[3];
+    contact_u(a, b, u1);
+    const double un1 = dot3(u1, n), beta = 1.0 - 3.5 * mf * (1.0 + en) * std::fabs(un0) / ut0m;
+    EXPECT_NEAR(un1, -en * un0, 1e-13);
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(u1[k] - un1 * n[k], beta * ut0[k], 1e-13);
+    const double jn = dot3(res.impulse, n);
+    double jt[3];
+    for (int k = 0; k < 3; k++) jt[k] = res.impulse[k] - jn * n[k];
+    EXPECT_NEAR(std::sqrt(dot3(jt, jt)), mf * std::fabs(jn), 1e-13);
+    double La1[3], Lb1[3];
+    ang_mom(a, p, La1);
+    ang_mom(b, p, Lb1);
+    for (int k = 0; k < 3; k++) {
+      EXPECT_NEAR(La1[k], La0[k], 1e-13);
+      EXPECT_NEAR(Lb1[k], Lb0[k], 1e-13);
+    }
+    const double loss =
+        0.5 * red * ((1 - en * en) * un0 * un0 + 2.0 / 7.0 * (1 - beta * beta) * ut0m * ut0m);
+    EXPECT_NEAR(res.dissipated, loss, 1e-13);
+    EXPECT_NEAR(E0 - kinetic(a) - kinetic(b), loss, 1e-12);
+  }
+  {
+    // a cap above the sticking impulse: the frictionless model's bits
+    Body a2, b2;
+    bodies(a, b);
+    bodies(a2, b2);
+    const CollisionResult r1 =
+        collide_spheres(n, a.m, b.m, a.r, b.r, a.v, b.v, a.w, b.w, en, et, true, 1.01 * mu_stick);
+    const CollisionResult r2 =
+        collide_spheres(n, a2.m, b2.m, a2.r, b2.r, a2.v, b2.v, a2.w, b2.w, en, et, true);
+    for (int k = 0; k < 3; k++) {
+      EXPECT_EQ(a.v[k], a2.v[k]);
+      EXPECT_EQ(b.w[k], b2.w[k]);
+      EXPECT_EQ(r1.impulse[k], r2.impulse[k]);
+    }
+    EXPECT_EQ(r1.dissipated, r2.dissipated);
+  }
+  {
+    // frictionless contact: the tangential velocity is kept
+    bodies(a, b);
+    collide_spheres(n, a.m, b.m, a.r, b.r, a.v, b.v, a.w, b.w, en, et, true, 0.0);
+    double u1[3];
+    contact_u(a, b, u1);
+    const double un1 = dot3(u1, n);
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(u1[k] - un1 * n[k], ut0[k], 1e-13);
+  }
+}
