@@ -513,4 +513,26 @@ bool read_table(std::istream &in, Trajectory &t, std::string &err)
   return true;
 }
 
+bool select_frames(Trajectory &t, int first, int count, std::string &err)
+{
+  if (first < 0 || first >= t.nframes) {
+    err = "cannot skip " + std::to_string(first) + " frames of " + std::to_string(t.nframes);
+    return false;
+  }
+  const int last = count < 0 ? t.nframes : std::min(t.nframes, first + count);
+  if (last <= first) {
+    err = "no frames in the window";
+    return false;
+  }
+  const size_t per = static_cast<size_t>(t.n) * 3;
+  t.pos.erase(t.pos.begin() + last * per, t.pos.end());
+  t.pos.erase(t.pos.begin(), t.pos.begin() + first * per);
+  t.wrapped.erase(t.wrapped.begin() + last * per, t.wrapped.end());
+  t.wrapped.erase(t.wrapped.begin(), t.wrapped.begin() + first * per);
+  t.time.erase(t.time.begin() + last, t.time.end());
+  t.time.erase(t.time.begin(), t.time.begin() + first);
+  t.nframes = last - first;
+  return true;
+}
+
 }    // namespace HardSphere

@@ -44,6 +44,10 @@ struct Trajectory {
 bool read_lammps_dump(std::istream &in, Trajectory &t, std::string &err);
 bool read_table(std::istream &in, Trajectory &t, std::string &err);
 
+// Keep frames first .. first + count - 1 (count < 0: to the end), dropping a start-up transient
+// or taking a window; false with err when no frame would remain.
+bool select_frames(Trajectory &t, int first, int count, std::string &err);
+
 }    // namespace HardSphere
 
 #endif

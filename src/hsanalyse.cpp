@@ -11,6 +11,8 @@
 //   hsanalyse vanhove FILE --lag L [--plane x|y|z] [--bins B]
 //   hsanalyse strings FILE --lag L [--rstar R | --fraction F] [--delta D] [--plane x|y|z]
 //                     [--histogram 1]
+// Every analysis takes [--skip F] (drop the first F frames: a start-up transient) and
+// [--frames N] (then keep at most N frames).
 // Output: whitespace tables on standard output, with a # header. Lags are in frames.
 
 #include "hs_msd.h"
@@ -56,7 +58,8 @@ int main(int argc, char **argv)
   const std::vector<std::string> known = {"k",     "cutoff",   "plane", "threshold",
                                           "frame", "lags",     "lag",   "bins",
                                           "rstar", "fraction", "delta", "histogram",
-                                          "peak-min", "peak-max"};
+                                          "peak-min", "peak-max", "skip",
+                                          "frames"};
   for (const auto &o : opt)
     if (std::find(known.begin(), known.end(), o.first) == known.end())
       return fail("unknown option --" + o.first);
@@ -89,11 +92,20 @@ int main(int argc, char **argv)
       bad = "--" + std::string(k) + " " + s + " must be a whole number";
     return bad.empty() ? v : def;
   };
-  for (const char *k : {"k", "frame", "lag", "bins", "histogram", "peak-min", "peak-max"})
+  for (const char *k :
+       {"k", "frame", "lag", "bins", "histogram", "peak-min", "peak-max", "skip", "frames"})
     num(k, 0.0, true);
   for (const char *k : {"cutoff", "threshold", "rstar", "fraction", "delta"}) num(k, 0.0);
   if (opt.count("lags") && opt["lags"] != "all") num("lags", 0.0, true);
   if (!bad.empty()) return fail(bad);
+  // a start-up transient dropped, or a window of frames taken, before any analysis
+  if (opt.count("skip") || opt.count("frames")) {
+    const int skip = static_cast<int>(num("skip", 0, true));
+    const int count = static_cast<int>(num("frames", -1, true));
+    if (skip < 0) return fail("--skip " + opt["skip"] + " must be >= 0 frames");
+    if (opt.count("frames") && count < 1) return fail("--frames " + opt["frames"] + " must be >= 1");
+    if (!select_frames(t, skip, count, err)) return fail(file + ": --skip/--frames: " + err);
+  }
   for (int i = 0; i < n; i++)
     if (!(t.radius[i] >= 0.0))
       return fail(file + ": particle " + std::to_string(t.ids[i]) +

@@ -265,7 +265,13 @@ class Runner:
         nfr = psi.shape[0]
         self.hs(d, "psi6_first.txt", "psi6-atom", TRAJ, "--frame", "0")
         self.hs(d, "psi6_last.txt", "psi6-atom", TRAJ, "--frame", str(nfr - 1))
-        self.hs(d, "msd.txt", "msd", TRAJ, "--plane", "z", "--lags", "all")
+        # the start-up transient dropped before the all-origin averages (MSD, alpha2, van Hove,
+        # strings): --transient seconds, at most a quarter of the run
+        skip = int(round(min(self.args.transient, 0.25 * (nfr - 1) / fps) * fps))
+        sk = ["--skip", str(skip)] if skip > 0 else []
+        res["transient_s"] = skip / fps
+        nfr -= skip
+        self.hs(d, "msd.txt", "msd", TRAJ, "--plane", "z", "--lags", "all", *sk)
         msd = np.loadtxt(os.path.join(d, "msd.txt"), ndmin=2)
         dt_frame = 1.0 / fps
         lag = msd[:, 0]
@@ -305,15 +311,15 @@ class Runner:
         res["msd_1s_mm2"] = float(msd[i1, 2] * 1e6)
         rstar = 0.0
         if tstar:
-            self.hs(d, "vanhove.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(tstar))
+            self.hs(d, "vanhove.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(tstar), *sk)
             head = open(os.path.join(d, "vanhove.txt")).readline()
             rstar = float(head.split("r* = ")[1].split(")")[0])
             res["rstar_mm"] = rstar * 1e3
         if rstar > 0:
             self.hs(d, "strings.txt", "strings", TRAJ, "--plane", "z", "--lag",
-                    str(tstar), "--rstar", repr(rstar))
+                    str(tstar), "--rstar", repr(rstar), *sk)
             self.hs(d, "strings_hist.txt", "strings", TRAJ, "--plane", "z", "--lag",
-                    str(tstar), "--rstar", repr(rstar), "--histogram", "1")
+                    str(tstar), "--rstar", repr(rstar), "--histogram", "1", *sk)
             st = np.loadtxt(os.path.join(d, "strings.txt"), ndmin=2)
             res["mobile_per_frame"] = float(np.mean(st[:, 2]))
             res["strings_per_frame"] = float(np.mean(st[:, 3]))
@@ -325,6 +331,25 @@ class Runner:
             res["string_len_ge2"] = float(np.average(st[w, 7], weights=st[w, 4])) if w.any() \
                 else 0.0
             res["string_len_weight"] = float(np.mean(st[:, 6]))
+        # the strings at one common lag for every run (whatever t*), with r* of the van Hove
+        # function at that lag: with single mobile particles and without
+        lc = int(round(self.args.string_lag * fps))
+        if 1 <= lc < nfr:
+            self.hs(d, "vanhove_common.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(lc),
+                    *sk)
+            head = open(os.path.join(d, "vanhove_common.txt")).readline()
+            rc = float(head.split("r* = ")[1].split(")")[0])
+            res["rstar_common_mm"] = rc * 1e3
+            if rc > 0:
+                self.hs(d, "strings_common.txt", "strings", TRAJ, "--plane", "z", "--lag",
+                        str(lc), "--rstar", repr(rc), *sk)
+                st = np.loadtxt(os.path.join(d, "strings_common.txt"), ndmin=2)
+                w = st[:, 4] > 0
+                res["strings_common_all"] = float(np.mean(st[:, 3]))
+                res["strings_common_ge2"] = float(np.mean(st[:, 4]))
+                res["string_len_common_all"] = float(np.mean(st[:, 5]))
+                res["string_len_common_ge2"] = float(np.average(st[w, 7], weights=st[w, 4])) \
+                    if w.any() else 0.0
         res.update(self.speeds(d))
         log = open(os.path.join(d, "log.shake")).read()
         for line in log.splitlines():
@@ -513,7 +538,11 @@ def claims(rows):
                       ("strings_ge2_per_frame", "strings (2 or more) per frame rise with "
                                                 "concentration"),
                       ("string_len_ge2", "mean string length (2 or more) rises with "
-                                         "concentration")):
+                                         "concentration"),
+                      ("strings_common_ge2", "strings (2 or more) per frame at the common lag "
+                                             "rise with concentration"),
+                      ("string_len_common_ge2", "mean string length (2 or more) at the common "
+                                                "lag rises with concentration")):
         ok, vals = trend(base, key, "conc", +1)
         out.append((what, ok, vals))
     grav = sorted([r for r in rows if r["study"] == "gravity"], key=lambda r: r["g"])
@@ -534,9 +563,10 @@ def claims(rows):
 
 def write_markdown(out, rows):
     keys = ["run", "conc", "T", "en", "et", "wall_en", "wall_et", "steps_per_fall", "g", "rho",
-            "tc", "elastic_tc_share", "gb_coverage_mean", "gb_coverage_std", "tstar_s", "rstar_mm",
-            "strings_ge2_per_frame", "string_len_ge2", "string_len_number", "msd_1s_mm2",
-            "collisions", "wall_s"]
+            "tc", "elastic_tc_share", "gb_coverage_mean", "gb_coverage_std", "transient_s",
+            "tstar_s", "rstar_mm", "strings_ge2_per_frame", "string_len_ge2", "string_len_number",
+            "strings_common_ge2", "strings_common_all", "string_len_common_ge2",
+            "string_len_common_all", "msd_1s_mm2", "collisions", "wall_s"]
     lines = ["# Shaken bidisperse monolayer (Murdoch et al. 2012): summary", "",
              "Every run of this study; all numbers from hsanalyse on the run's trajectory "
              "(grain boundaries: |psi6| < 0.7, sampled once per second; t*: interior maximum of alpha2, nan where it has none (then no van Hove function or strings); r*: "
@@ -544,8 +574,11 @@ def write_markdown(out, rows):
              "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
              "covered area), shaking time (s), restitution, steps to fall one diameter, "
              "gravity (g), density (kg/m^3), TC time (s) and share of the pair collisions and wall contacts it made elastic, "
-             "grain-boundary coverage (mean, std over time), t* "
-             "(s), r* (mm), strings per frame, mean string length, MSD at 1 s (mm^2), "
+             "grain-boundary coverage (mean, std over time), the start-up transient dropped "
+             "before the all-origin averages (s), t* "
+             "(s), r* (mm), strings per frame, mean string length (2 or more; with single "
+             "mobile particles), the same at one common lag for every run (--string-lag: "
+             "strings of 2 or more, all strings, their mean lengths), MSD at 1 s (mm^2), "
              "collisions, wall-clock time (s).", "",
              "| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     for r in rows:
@@ -641,7 +674,11 @@ def plots(out, rows):
         ax[0].set_title("grain-boundary coverage against concentration (cf. Fig. 6)\n"
                         "error bars: std over time", fontsize=9)
         ax[1].errorbar(c, [r.get("strings_ge2_per_frame", np.nan) for r in base],
-                       yerr=[r.get("strings_ge2_sem", 0) for r in base], fmt="o-")
+                       yerr=[r.get("strings_ge2_sem", 0) for r in base], fmt="o-",
+                       label="at t* (none: no interior maximum of alpha2)")
+        ax[1].plot(c, [r.get("strings_common_ge2", np.nan) for r in base], "s--",
+                   label="at the common lag (--string-lag)")
+        ax[1].legend(fontsize=7)
         ax[1].set_xlabel("small-particle concentration (% of covered area)")
         ax[1].set_ylabel("strings (>= 2 particles) per frame")
         ax[1].set_title("strings per frame against concentration (cf. Fig. 9)\n"
@@ -732,6 +769,13 @@ def main():
     ap.add_argument("--keep-traj", type=int, default=None,
                     help="1: keep each run's trajectories (about 8 MB per second of shaking); "
                     "default 1 for the short default run, 0 with --full")
+    ap.add_argument("--transient", type=float, default=5.0,
+                    help="seconds of shaking dropped before the all-origin averages (MSD, "
+                    "alpha2, van Hove, strings), at most a quarter of the run (default 5: the "
+                    "MSD at 1 s from origins in the first seconds is 2 to 5 times its later "
+                    "value, doc/seed_study.md)")
+    ap.add_argument("--string-lag", type=float, default=1.0,
+                    help="the common lag (s) at which every run's strings are also reported")
     ap.add_argument("--tmin-star", type=float, default=0.25,
                     help="shortest lag (s) searched for the alpha2 peak t*")
     ap.add_argument("--out", default=os.path.join(HERE, "out"))

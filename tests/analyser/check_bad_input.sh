@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # hsanalyse on bad input: each case must exit with status 2 and a message naming the argument
-# or the line at fault (not run on, not print nan or a zero). Usage: check_bad_input.sh <hsanalyse>
+# or the line at fault (not run on, not print nan or a zero); and --skip/--frames select the
+# frames they say. Usage: check_bad_input.sh <hsanalyse>
 set -uo pipefail
 ana=$1
 work=$(mktemp -d)
@@ -48,5 +49,16 @@ expect "\-\-bins 0 must be >= 1" vanhove good.dump --lag 1 --bins 0
 expect "\-\-bins -3 must be >= 1" vanhove good.dump --lag 1 --bins -3
 expect "\-\-lags x is not a finite number" msd good.dump --lags x
 expect "\-\-delta -1 must be > 0" strings good.dump --lag 1 --fraction 0.5 --delta -1
+expect "\-\-skip -1 must be >= 0 frames" msd good.dump --skip -1
+expect "cannot skip 4 frames of 4" msd good.dump --skip 4
+expect "\-\-frames 0 must be >= 1" msd good.dump --frames 0
+# --skip and --frames select frames: the same analysis as a dump of those frames alone
+{ frame 2 8 0 4 2.2; frame 3 8 0 4 2.3; } > window.dump
+a=$("$ana" msd good.dump --plane z --lags all --skip 1 --frames 2 2>&1)
+b=$("$ana" msd window.dump --plane z --lags all 2>&1)
+if [ "$a" != "$b" ]; then
+  echo "FAIL: --skip 1 --frames 2 differs from the window's own dump:"; echo "$a"; echo "$b"
+  fails=$((fails + 1))
+fi
 [ $fails -eq 0 ] || { echo "$fails bad inputs not reported"; exit 1; }
 echo "all bad inputs reported"
