@@ -65,12 +65,15 @@ TABLE5 = [(130, 0.5, 0.9, 0.9, 0.9), (130, 0.1, 0.1, 0.1, 0.1), (130, 0.5, 0.5, 
 CASE_A = (0.1, 0.5, 0.5, 0.5)
 CASE_B = (0.9, 0.9, 0.9, 0.9)
 # time steps per vibration cycle (dt = 1/(125 ncycle)); steps to fall one large diameter
-# from rest = sqrt(2 * 3 mm / g) * 125 * ncycle: 40 -> 124, 210 -> 650, 420 -> 1300,
-# 1050 -> 3250, 2100 -> 6500
-NCYCLES = [40, 210, 420, 1050, 2100]
+# from rest = sqrt(2 * 3 mm / g) * 125 * ncycle: 40 -> 124, 70 -> 217, 210 -> 650,
+# 420 -> 1300, 2100 -> 6500: the paper's set of 130, 217, 650, 1300, 6500 (its 130 taken as 124,
+# the baseline's 40 steps per cycle, which every output rate divides)
+NCYCLES = [40, 70, 210, 420, 2100]
 GRAVITIES = [0.01, 0.1, 0.5, 1.0, 2.0, 5.0, 10.0]  # in units of 9.8 m/s^2
-# output rates (frames per second; 40 steps per cycle make each an integer number of steps)
-FPS = [125, 250, 625, 1250]
+# output rates (frames per second), the paper's 125, 250, 417, 650, 1250 as whole numbers of the
+# baseline's steps (5000 per second): 40, 20, 12, 8 and 4 steps per frame, so 417 is 416.7 and
+# 650 is 625 (7.7 steps per frame cannot be)
+FPS = [125, 250, 5000 / 12, 625, 1250]
 # the TC model's time (s): collisions of a sphere closer than this to its previous one are elastic
 TCS = [3e-6, 1e-6, 3e-7]
 DENSITIES = [7e3, 1e6, 1e8, 1e10, 1e12, 1e13, 1e14]
@@ -801,7 +804,7 @@ def main():
         elif study == "timestep":
             specs += [dict(name=f"timestep_{n}", ncycle=n, study=study) for n in NCYCLES[1:]]
         elif study == "sampling":
-            specs += [dict(name=f"sampling_{f}fps", fps=f, study=study) for f in FPS[1:]]
+            specs += [dict(name=f"sampling_{f:.0f}fps", fps=f, study=study) for f in FPS[1:]]
         elif study == "tc":
             specs += [dict(name=f"tc_{tc:g}", tc=tc, study=study) for tc in TCS]
         elif study == "gravity":
