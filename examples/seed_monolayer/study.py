@@ -99,6 +99,39 @@ def coeff_file(path, en, et, wen, wet):
 PROGRESS_S = 15    # seconds between progress lines of a running LAMMPS job
 
 
+def aggregate(rows):
+    """One row per point of a study from its replicas (runs named NAME_rK): every number that
+    varies between the replicas as its mean, with its standard error in KEY_se; 'replicas' the
+    count, 'run' the point's name, 'run_dirs' its replicas' folders. A key some replica lacks (no
+    t* there) is the mean of the others, with KEY_n their count."""
+    groups = {}
+    for r in rows:
+        groups.setdefault(r.get("point", r["run"]), []).append(r)
+    out = []
+    for name, rs in groups.items():
+        a = dict(rs[0])
+        a["run"] = name
+        a["run_dirs"] = [r["run"] for r in rs]
+        a["replicas"] = len(rs)
+        keys = {k for r in rs for k in r}
+        for k in keys:
+            vals = [r[k] for r in rs if isinstance(r.get(k), (int, float))
+                    and not isinstance(r.get(k), bool) and math.isfinite(r[k])]
+            if not vals or k in ("seed", "replica"):
+                continue
+            if len(vals) < len(rs):
+                a[k + "_n"] = len(vals)
+            a[k] = float(np.mean(vals))
+            if len(vals) > 1 and np.std(vals) > 0:
+                a[k + "_se"] = float(np.std(vals, ddof=1) / math.sqrt(len(vals)))
+            elif len(vals) == 1 and len(rs) > 1:
+                a[k + "_se"] = float("nan")    # one value: no error to give
+        if any("tstar_note" in r for r in rs):
+            a["tstar_note"] = f"no t* in {sum('tstar_note' in r for r in rs)} of {len(rs)} replicas"
+        out.append(a)
+    return out
+
+
 def alpha2_peak(lag, alpha2, lo, hi):
     """Index of t*, the interior maximum of alpha2 over the lags in [lo, hi] (above its values
     at both ends of that window), or None when alpha2 has none there (it falls or rises
@@ -534,8 +567,19 @@ def claims(rows):
                     ", ".join(nostar)
             return None, "not run"
         v = [r[key] for r in rs]
+        se = [r.get(key + "_se", 0.0) for r in rs]
+        vals = ", ".join(f"{r[x]:g}: {r[key]:.3g}" + (
+            f" +- {r[key + '_se']:.2g}" if math.isfinite(r.get(key + "_se", float("nan")))
+            else "") for r in rs)
+        # with replicas, decided only where the difference of the ends exceeds twice their
+        # combined standard error (not where an end has a single value: its error is unknown)
+        if any(r.get("replicas", 1) > 1 for r in rs):
+            if not all(math.isfinite(e) for e in (se[0], se[-1])):
+                return None, "not resolved (an end has one replica's value only): " + vals
+            if abs(v[-1] - v[0]) <= 2 * math.hypot(se[0], se[-1]):
+                return None, "not resolved (within twice the combined standard error): " + vals
         ok = sign * (v[-1] - v[0]) > 0
-        return ok, ", ".join(f"{r[x]:g}: {r[key]:.3g}" for r in rs)
+        return ok, vals
 
     for key, what in (("gb_coverage_mean", "grain-boundary coverage rises with concentration"),
                       ("strings_ge2_per_frame", "strings (2 or more) per frame rise with "
@@ -588,7 +632,12 @@ def write_markdown(out, rows):
         cells = []
         for k in keys:
             v = r.get(k, "")
-            cells.append(f"{v:.4g}" if isinstance(v, float) else str(v))
+            cell = f"{v:.4g}" if isinstance(v, float) else str(v)
+            if k + "_se" in r and math.isfinite(r[k + "_se"]):
+                cell += f" +- {r[k + '_se']:.2g}"
+            if k + "_n" in r:
+                cell += f" ({r[k + '_n']} of {r.get('replicas', 1)})"
+            cells.append(cell)
         lines.append("| " + " | ".join(cells) + " |")
     sp = [r for r in rows if "speed_A_mean_mm_s" in r]
     if sp:
@@ -711,7 +760,8 @@ def plots(out, rows):
             continue
         fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
         for r in sel:
-            m = np.loadtxt(os.path.join(out, r["run"], "msd.txt"), ndmin=2)
+            m = np.loadtxt(os.path.join(out, r.get("run_dirs", [r["run"]])[0], "msd.txt"),
+                           ndmin=2)
             m = m[(m[:, 0] > 0) & (m[:, 0] <= len(m) / 3)]  # longer lags have few origins
             t = m[:, 0] / r["fps"]
             tag = " (case A)" if is_case(r, CASE_A) else " (case B)" if is_case(r, CASE_B) else ""
@@ -769,6 +819,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=None,
                     help="runs at the same time (default: cores / ranks per run)")
     ap.add_argument("--seed", type=int, default=2012)
+    ap.add_argument("--replicas", type=int, default=None,
+                    help="preparations per point from the seeds seed, seed+1, ... (default 1, "
+                    "3 with --full): summary.md and the plots give mean +- standard error, and "
+                    "a claim is decided only where the difference exceeds twice the combined "
+                    "standard error")
     ap.add_argument("--keep-traj", type=int, default=None,
                     help="1: keep each run's trajectories (about 8 MB per second of shaking); "
                     "default 1 for the short default run, 0 with --full")
@@ -789,6 +844,10 @@ def main():
         args.T = 40.0 if args.full else 4.0
     if args.keep_traj is None:
         args.keep_traj = 0 if args.full else 1
+    if args.replicas is None:
+        args.replicas = 3 if args.full else 1
+    if args.replicas < 1:
+        sys.exit("study.py: --replicas must be >= 1")
     studies = args.study if args.study is not None else (
         ["baseline", "restitution", "timestep", "sampling", "tc", "gravity"] if args.full
         else ["baseline"])
@@ -812,17 +871,29 @@ def main():
         elif study == "selfgravity":
             specs += [dict(name=f"selfgravity_{rho:.0e}", gz=0.0, rho=rho, selfgrav=1,
                            study=study) for rho in DENSITIES]
-    print(f"seed study: {', '.join(studies)}: {len(specs)} runs of {args.T} s of shaking, "
-          f"{args.jobs} at a time on {args.np} rank(s) each; output in {R.out}", flush=True)
-    # the prepared monolayers first (one per concentration), then the runs
+    # replicas: each point prepared and shaken from args.seed, args.seed + 1, ...
+    seeds = [args.seed + k for k in range(args.replicas)]
+    runs = []
+    for s_ in specs:
+        for k, sd in enumerate(seeds):
+            r = dict(s_, seed=sd)
+            if args.replicas > 1:
+                r["name"] = f"{s_['name']}_r{k + 1}"
+            runs.append((s_["name"], r))
+    print(f"seed study: {', '.join(studies)}: {len(specs)} points x {args.replicas} "
+          f"replica(s) of {args.T} s of shaking, {args.jobs} at a time on {args.np} rank(s) "
+          f"each; output in {R.out}", flush=True)
+    # the prepared monolayers first (one per concentration and seed), then the runs
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        list(pool.map(lambda c: R.prepare(c, args.seed),
-                      sorted({s.get("conc", 10) for s in specs})))
-        for row in pool.map(lambda s: R.shake(seed=args.seed, **s), specs):
+        list(pool.map(lambda cs: R.prepare(*cs),
+                      sorted({(r.get("conc", 10), r["seed"]) for _, r in runs})))
+        for (point, _), row in zip(runs, pool.map(lambda pr: R.shake(**pr[1]), runs)):
+            row["point"] = point
             R.rows.append(row)
             R.write_summary()
-    write_markdown(R.out, R.rows)
-    plots(R.out, R.rows)
+    points = aggregate(R.rows) if args.replicas > 1 else R.rows
+    write_markdown(R.out, points)
+    plots(R.out, points)
     print(open(os.path.join(R.out, "summary.md")).read())
     print(f"SEED: {len(R.rows)} runs in {R.clock().strip()}; summary in "
           f"{os.path.join(R.out, 'summary.md')}, plots in {R.out}", flush=True)
