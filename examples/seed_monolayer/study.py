@@ -20,7 +20,9 @@ Studies (Table 5 and sections 5-6 of the paper):
 
 Independent runs go --jobs at a time (default: the cores divided by --np). Without --full the
 default is the baseline at 3 % and 10 % for 4 s of shaking (a few minutes on
-2 cores); --full runs every concentration for 40 s, as the paper. --study selects studies (each
+2 cores); --full runs every study above (self-gravity included: about 40 s of wall time per
+simulated second on one core, 7 densities) with 3 replicas per point, every concentration for
+40 s, as the paper. --study selects studies (each
 at the chosen duration). Every run writes its LAMMPS log, trajectory and analyses under
 OUT/<run>/; the study writes OUT/summary.csv, OUT/summary.md and PNG plots.
 """
@@ -77,6 +79,7 @@ FPS = [125, 250, 5000 / 12, 625, 1250]
 # the TC model's time (s): collisions of a sphere closer than this to its previous one are elastic
 TCS = [3e-6, 1e-6, 3e-7]
 DENSITIES = [7e3, 1e6, 1e8, 1e10, 1e12, 1e13, 1e14]
+G_NEWTON = 6.674e-11    # m^3 kg^-1 s^-2
 
 
 def counts(conc):
@@ -387,6 +390,12 @@ class Runner:
                 res["string_len_common_ge2"] = float(np.average(st[w, 7], weights=st[w, 4])) \
                     if w.any() else 0.0
         res.update(self.speeds(d))
+        # the density at which the gravitational energy of two touching large spheres,
+        # G m^2 / d with m = rho pi d^3 / 6, equals their kinetic energy m v^2 / 2 at the mean
+        # speed v measured (tracers, method A): rho = 3 v^2 / (pi G d^2) (the paper: 1.5e13)
+        if "speed_A_mean_mm_s" in res:
+            v = res["speed_A_mean_mm_s"] * 1e-3
+            res["rho_balance"] = 3.0 * v * v / (math.pi * G_NEWTON * 0.003 ** 2)
         log = open(os.path.join(d, "log.shake")).read()
         for line in log.splitlines():
             if line.startswith("SHAKE:"):
@@ -613,7 +622,7 @@ def write_markdown(out, rows):
             "tc", "elastic_tc_share", "gb_coverage_mean", "gb_coverage_std", "transient_s",
             "tstar_s", "rstar_mm", "strings_ge2_per_frame", "string_len_ge2", "string_len_number",
             "strings_common_ge2", "strings_common_all", "string_len_common_ge2",
-            "string_len_common_all", "msd_1s_mm2", "collisions", "wall_s"]
+            "string_len_common_all", "msd_1s_mm2", "rho_balance", "collisions", "wall_s"]
     lines = ["# Shaken bidisperse monolayer (Murdoch et al. 2012): summary", "",
              "Every run of this study; all numbers from hsanalyse on the run's trajectory "
              "(grain boundaries: |psi6| < 0.7, sampled once per second; t*: interior maximum of alpha2, nan where it has none (then no van Hove function or strings); r*: "
@@ -626,7 +635,9 @@ def write_markdown(out, rows):
              "(s), r* (mm), strings per frame, mean string length (2 or more; with single "
              "mobile particles), the same at one common lag for every run (--string-lag: "
              "strings of 2 or more, all strings, their mean lengths), MSD at 1 s (mm^2), "
-             "collisions, wall-clock time (s).", "",
+             "the density (kg/m^3) at which the gravitational energy of two touching large "
+             "spheres equals their kinetic energy at the measured mean speed (3 v^2 / (pi G "
+             "d^2); the paper: 1.5e13), collisions, wall-clock time (s).", "",
              "| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     for r in rows:
         cells = []
@@ -849,7 +860,8 @@ def main():
     if args.replicas < 1:
         sys.exit("study.py: --replicas must be >= 1")
     studies = args.study if args.study is not None else (
-        ["baseline", "restitution", "timestep", "sampling", "tc", "gravity"] if args.full
+        ["baseline", "restitution", "timestep", "sampling", "tc", "gravity", "selfgravity"]
+        if args.full
         else ["baseline"])
     concs = args.conc or ([3, 5, 7, 10] if args.full else [3, 10])
     R = Runner(args)
