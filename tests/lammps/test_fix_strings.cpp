@@ -3,6 +3,7 @@
 #include "hs_testing.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "fix.h"
 #include "modify.h"
 
@@ -109,4 +110,25 @@ TEST_F(LAMMPSFixture, FixStringsBadInput)
                    command("fix s all strings 1 5 rstar 1 fraction 0.2"));
   EXPECT_LMP_ERROR("fraction = 2 must be in", command("fix s all strings 1 5 fraction 2"));
   EXPECT_LMP_ERROR("Unknown fix strings keyword: cut", command("fix s all strings 1 5 cut 1"));
+}
+
+// Under rerun each frame of the dump is one sample (the first one used to be taken twice): 11
+// frames and a lag of 5 samples give 6 origins, as the file's header says.
+TEST_F(LAMMPSFixture, FixStringsRerunTakesEachFrameOnce)
+{
+  const std::string dump = "hs_strings_rerun_" + std::to_string(nprocs()) + ".dump";
+  const std::string file = "hs_strings_rerun_" + std::to_string(nprocs()) + ".txt";
+  commands({"units lj", "atom_style sphere", "boundary p p p", "region b block -20 20 -20 20 -5 5",
+            "create_box 1 b"});
+  for (int k = 0; k < 4; k++) command(fmt::format("create_atoms 1 single {} 0 0 units box", k));
+  commands({"set group all diameter 1.0", "set group all mass 1.0", "velocity all set 1 0 0",
+            "pair_style zero 1.0", "pair_coeff * *", "fix nve all nve", "timestep 0.01",
+            "dump d all custom 10 " + dump + " id type x y z ix iy iz radius", "run 100 post no",
+            "undump d", "unfix nve", "fix st all strings 10 5 rstar 0.5 file " + file,
+            "rerun " + dump + " dump x y z ix iy iz"});
+  const std::string text = rank0_text(file);
+  if (lmp->comm->me == 0) {
+    EXPECT_NE(text.find("pooled over 6 origins"), std::string::npos) << text;
+    std::remove(dump.c_str());
+  }
 }
