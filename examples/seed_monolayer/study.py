@@ -62,7 +62,13 @@ TABLE5 = [(130, 0.5, 0.9, 0.9, 0.9), (130, 0.1, 0.1, 0.1, 0.1), (130, 0.5, 0.5, 
           (130, 0.5, 1.0, 0.5, 0.5), (130, 0.9, 0.1, 0.9, 0.9), (130, 0.9, 0.5, 0.9, 0.9),
           (130, 0.1, 0.1, 0.5, 0.1), (130, 0.1, 0.1, 0.9, 0.1), (130, 0.5, 0.5, 0.1, 0.5),
           (130, 0.5, 0.5, 1.0, 0.5), (130, 0.9, 0.9, 0.1, 0.9), (130, 0.9, 0.9, 0.5, 0.9),
-          (130, 0.1, 0.1, 0.1, 0.5), (130, 0.1, 0.1, 0.1, 0.9)]
+          (130, 0.1, 0.1, 0.1, 0.5), (130, 0.1, 0.1, 0.1, 0.9),
+          # the wall e_t sweeps and the five sets near measured steel and glass values
+          (130, 0.5, 0.5, 0.5, 0.1), (130, 0.5, 0.5, 0.5, 1.0), (130, 0.9, 0.9, 0.9, 0.1),
+          (130, 0.9, 0.9, 0.9, 0.5), (130, 0.4, 0.4, 0.6, 0.6), (130, 0.3, 0.9, 0.7, 0.95),
+          (130, 0.3, 0.6, 0.5, 0.5), (130, 0.4, 0.8, 0.3, 0.95), (130, 0.8, 0.9, 0.6, 0.95)]
+# the paper runs its time-step series (217 to 6500 steps per fall) with this set
+TIMESTEP_COEFFS = (0.8, 0.9, 0.6, 0.95)
 # Fig. 8: the two extreme cases A (cage broken early) and B (jammed longer)
 CASE_A = (0.1, 0.5, 0.5, 0.5)
 CASE_B = (0.9, 0.9, 0.9, 0.9)
@@ -873,7 +879,9 @@ def main():
             specs += [dict(name=f"restitution_{k:02d}", coeffs=(en, et, wen, wet), study=study)
                       for k, (_, en, et, wen, wet) in enumerate(TABLE5[1:], start=1)]
         elif study == "timestep":
-            specs += [dict(name=f"timestep_{n}", ncycle=n, study=study) for n in NCYCLES[1:]]
+            # Table 5: the series with (0.8, 0.9, 0.6, 0.95), its 130 steps per fall included
+            specs += [dict(name=f"timestep_{n}", ncycle=n, coeffs=TIMESTEP_COEFFS, study=study)
+                      for n in NCYCLES]
         elif study == "sampling":
             specs += [dict(name=f"sampling_{f:.0f}fps", fps=f, study=study) for f in FPS[1:]]
         elif study == "tc":
