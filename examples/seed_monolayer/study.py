@@ -310,6 +310,17 @@ class Runner:
         nfr = psi.shape[0]
         self.hs(d, "psi6_first.txt", "psi6-atom", TRAJ, "--frame", "0")
         self.hs(d, "psi6_last.txt", "psi6-atom", TRAJ, "--frame", str(nfr - 1))
+        # the bed against the paper's description (its crystals "all aligned", its small
+        # particles in the grain boundaries, its coverage about constant): the alignment of the
+        # crystalline particles (|psi6| >= 0.7), |sum psi6| / sum |psi6| (1: one orientation),
+        # at the start and the end, and the change of the coverage over the run
+        for tag, fname in (("start", "psi6_first.txt"), ("end", "psi6_last.txt")):
+            pa = np.loadtxt(os.path.join(d, fname), ndmin=2)
+            cr = pa[:, 1] >= 0.7
+            if cr.any():
+                res[f"alignment_{tag}"] = float(abs(np.sum(pa[cr, 2] + 1j * pa[cr, 3])) /
+                                                np.sum(pa[cr, 1]))
+        res["gb_coverage_change"] = float(gb[-1] - gb[0]) if len(gb) > 1 else 0.0
         # the start-up transient dropped before the all-origin averages (MSD, alpha2, van Hove,
         # strings): --transient seconds, at most a quarter of the run
         skip = int(round(min(self.args.transient, 0.25 * (nfr - 1) / fps) * fps))
@@ -625,7 +636,9 @@ def claims(rows):
 
 def write_markdown(out, rows):
     keys = ["run", "conc", "T", "en", "et", "wall_en", "wall_et", "steps_per_fall", "g", "rho",
-            "tc", "elastic_tc_share", "gb_coverage_mean", "gb_coverage_std", "transient_s",
+            "tc", "elastic_tc_share", "gb_coverage_mean", "gb_coverage_std",
+            "gb_coverage_change", "gb_small_share", "alignment_start", "alignment_end",
+            "transient_s",
             "tstar_s", "rstar_mm", "strings_ge2_per_frame", "string_len_ge2", "string_len_number",
             "strings_common_ge2", "strings_common_all", "string_len_common_ge2",
             "string_len_common_all", "msd_1s_mm2", "rho_balance", "collisions", "wall_s"]
@@ -636,7 +649,10 @@ def write_markdown(out, rows):
              "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
              "covered area), shaking time (s), restitution, steps to fall one diameter, "
              "gravity (g), density (kg/m^3), TC time (s) and share of the pair collisions and wall contacts it made elastic, "
-             "grain-boundary coverage (mean, std over time), the start-up transient dropped "
+             "grain-boundary coverage (mean, std over time, change from the first to the last "
+             "second), the share of the small particles in grain boundaries, the alignment of "
+             "the crystalline particles |sum psi6| / sum |psi6| at the start and the end (1: "
+             "one orientation, as the paper's crystals), the start-up transient dropped "
              "before the all-origin averages (s), t* "
              "(s), r* (mm), strings per frame, mean string length (2 or more; with single "
              "mobile particles), the same at one common lag for every run (--string-lag: "
