@@ -453,6 +453,12 @@ class Runner:
         for key, v in per.items():
             out[f"speed_{key}_one_mm_s"] = float(v[0] * 1e3)
             out[f"speed_{key}_mean_mm_s"] = float(v.mean() * 1e3)
+            if len(v) > 1:
+                # the spread among the tracers: what one particle's value (the paper's) may be
+                # off by, and the standard error of their mean
+                out[f"speed_{key}_sd_mm_s"] = float(np.std(v, ddof=1) * 1e3)
+                out[f"speed_{key}_tracer_se_mm_s"] = float(np.std(v, ddof=1) / math.sqrt(len(v))
+                                                           * 1e3)
         return out
 
     def step_dt(self, d):
@@ -677,12 +683,21 @@ def write_markdown(out, rows):
         lines += ["", "## Mean horizontal speed by four methods (Table 4)", "",
                   "Tracer spheres over the first 5 s (or the run): A instantaneous, B 1250 fps, "
                   "C 125 fps, D 125 fps with positions smoothed over 0.1 s. The paper's one "
-                  "particle: " + PAPER["Table 4 speeds (mm/s)"] + ".", "",
+                  "particle: " + PAPER["Table 4 speeds (mm/s)"] + ". Uncertainties: for one "
+                  "particle the standard deviation among the tracers (what a single particle's "
+                  "value may be off by), for the tracer mean its standard error (over the "
+                  "tracers, or over the replicas where there are several).", "",
                   "| run | one particle A, B, C, D (mm/s) | tracer mean A, B, C, D (mm/s) |",
                   "|---|---|---|"]
+
+        def pm(r, k, kind, err):
+            v = r.get(f"speed_{k}_{kind}_mm_s", float("nan"))
+            e = r.get(f"speed_{k}_{kind}_mm_s_se") if kind == "mean" else None
+            e = e if e is not None and math.isfinite(e) else r.get(f"speed_{k}_{err}_mm_s")
+            return f"{v:.2f}" + (f" +- {e:.2f}" if e is not None and math.isfinite(e) else "")
         for r in sp:
-            one = ", ".join(f"{r.get(f'speed_{k}_one_mm_s', float('nan')):.2f}" for k in "ABCD")
-            mean = ", ".join(f"{r.get(f'speed_{k}_mean_mm_s', float('nan')):.2f}" for k in "ABCD")
+            one = ", ".join(pm(r, k, "one", "sd") for k in "ABCD")
+            mean = ", ".join(pm(r, k, "mean", "tracer_se") for k in "ABCD")
             lines.append(f"| {r['run']} | {one} | {mean} |")
     lines += ["", "## The paper's qualitative claims", "", "| claim | holds | values |",
               "|---|---|---|"]
