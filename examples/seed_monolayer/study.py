@@ -283,6 +283,7 @@ class Runner:
                    fps=fps, g=gz / G0, rho=rho, tc=tc, T=T, wall_s=round(wall, 1), ranks=self.args.np)
         row.update(self.analyse(d, fps))
         run_maps(d, row)
+        speed_trace_plot(d, row)
         if not self.args.keep_traj:
             for f in (TRAJ, "tracer.dump"):
                 os.remove(os.path.join(d, f))
@@ -450,6 +451,28 @@ class Runner:
             xsm = np.array([np.convolve(xs[:, a], ker, mode="valid") for a in range(xs.shape[1])]).T
             ysm = np.array([np.convolve(ys[:, a], ker, mode="valid") for a in range(ys.shape[1])]).T
             per["D"] = (np.hypot(np.diff(xsm, axis=0), np.diff(ysm, axis=0)) * 125).mean(axis=0)
+        # Fig. 7: one particle's horizontal speed over 0.25 s (from 1 s on, or the start),
+        # instantaneous, from positions at 125 fps, and from those smoothed over 0.1 s
+        t = (steps - steps[0]) * step_dt
+        t0 = 1.0 if t[-1] >= 1.25 else 0.0
+        sel = (t >= t0) & (t <= t0 + 0.25)
+        with open(os.path.join(d, "speed_trace.txt"), "w") as f:
+            f.write("# Fig. 7: tracer 1's horizontal speed (mm/s) against time (s)\n"
+                    "# method time speed (A: instantaneous, C: 125 fps, D: 125 fps smoothed "
+                    "over 0.1 s)\n")
+            for tt, v in zip(t[sel], inst[sel, 0]):
+                f.write(f"A {tt:.6g} {v * 1e3:.6g}\n")
+            tc_ = t[::n]
+            vc = np.hypot(np.diff(xs[:, 0]), np.diff(ys[:, 0])) * 125
+            for tt, v in zip(tc_[1:] - 0.5 / 125.0, vc):    # between the two frames
+                if t0 <= tt <= t0 + 0.25:
+                    f.write(f"C {tt:.6g} {v * 1e3:.6g}\n")
+            if "D" in per:
+                vd = np.hypot(np.diff(xsm[:, 0]), np.diff(ysm[:, 0])) * 125
+                td = tc_[:len(vd)] + 0.5 * w / 125.0    # between two windows' centres
+                for tt, v in zip(td, vd):
+                    if t0 <= tt <= t0 + 0.25:
+                        f.write(f"D {tt:.6g} {v * 1e3:.6g}\n")
         for key, v in per.items():
             out[f"speed_{key}_one_mm_s"] = float(v[0] * 1e3)
             out[f"speed_{key}_mean_mm_s"] = float(v.mean() * 1e3)
@@ -712,6 +735,34 @@ def write_markdown(out, rows):
         w.writerow(["claim", "holds", "values"])
         for what, ok, vals in claims(rows):
             w.writerow([what, "" if ok is None else int(ok), vals])
+
+
+def speed_trace_plot(d, r):
+    """Fig. 7: one particle's horizontal speed by three methods over 0.25 s."""
+    path = os.path.join(d, "speed_trace.txt")
+    if not os.path.exists(path):
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
+    fig, a = plt.subplots(figsize=(7, 4.2))
+    style = {"A": ("-", "instantaneous (simulation output)"),
+             "C": ("ko", "from positions at 125 fps"),
+             "D": ("o", "125 fps, positions smoothed over 0.1 s")}
+    for m, (fmt, label) in style.items():
+        pts = np.array([[float(w[1]), float(w[2])] for w in rows if w[0] == m])
+        if len(pts):
+            kw = dict(mfc="none") if m == "D" else {}
+            a.plot(pts[:, 0], pts[:, 1], fmt, ms=4, lw=0.8, label=label, **kw)
+    a.set_xlabel("time since the start of shaking (s)")
+    a.set_ylabel("horizontal speed of one particle (mm/s)")
+    a.set_title(f"one particle's speed by three methods (cf. Fig. 7), {r['run']}", fontsize=10)
+    a.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "speed_trace.png"), dpi=300)
+    plt.close(fig)
 
 
 def run_maps(d, r):
