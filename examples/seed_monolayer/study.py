@@ -88,14 +88,22 @@ DENSITIES = [7e3, 1e6, 1e8, 1e10, 1e12, 1e13, 1e14]
 G_NEWTON = 6.674e-11    # m^3 kg^-1 s^-2
 
 
-def counts(conc):
-    """Numbers of large and small spheres for a concentration of Table 2: the small share of
-    the covered area and the total coverage of the 100 mm x 100 mm box as the paper gives
-    them."""
-    cs, cov, _ = TABLE2[conc]
+def counts(conc, reading="coverage"):
+    """Numbers of large and small spheres for a concentration of Table 2. The paper is not
+    consistent: "coverage" takes the small share of the covered area and the total coverage of
+    the 100 mm x 100 mm box as it gives them (19 spheres fewer than its counts in every case);
+    "table2" takes its total counts (1247, 1277, 1307, 1352: about 85 % coverage) with the same
+    small share of the covered area."""
+    cs, cov, total = TABLE2[conc]
+    f = cs / 100.0
+    if reading == "table2":
+        # nsmall As / (nsmall As + nlarge Al) = f with nsmall + nlarge = total
+        ratio = f * 2.25 / (1.0 - f)    # nsmall / nlarge (Al / As = 2.25)
+        nlarge = round(total / (1.0 + ratio))
+        return nlarge, total - nlarge
     covered = cov / 100.0 * 0.1 * 0.1
-    nsmall = round(cs / 100.0 * covered / (math.pi * 0.001**2))
-    nlarge = round((1 - cs / 100.0) * covered / (math.pi * 0.0015**2))
+    nsmall = round(f * covered / (math.pi * 0.001**2))
+    nlarge = round((1 - f) * covered / (math.pi * 0.0015**2))
     return nlarge, nsmall
 
 
@@ -238,11 +246,12 @@ class Runner:
         random monolayer can jam before the side walls reach the final box (the collision rate
         then diverges and LAMMPS stops with an error): the preparation is then repeated from
         another random start, at most three times, and the seed used is reported."""
-        d = os.path.join(self.out, "prepare", f"c{conc:02d}_s{seed}")
+        tag = "" if self.args.counts == "coverage" else "_table2"
+        d = os.path.join(self.out, "prepare", f"c{conc:02d}_s{seed}{tag}")
         os.makedirs(d, exist_ok=True)
         restart = os.path.join(d, "prepared.restart")
         if not os.path.exists(restart):
-            nl, ns = counts(conc)
+            nl, ns = counts(conc, self.args.counts)
             for attempt in range(3):
                 s = seed + 1000 * attempt
                 print(f"[{self.clock()}] preparing {conc} %: {nl} large + {ns} small spheres "
@@ -277,7 +286,9 @@ class Runner:
                                            "selfgrav": selfgrav, "tc": tc,
                                            "tspeed": min(T, 5.0)},
                            "log.shake")
+        nl, ns = counts(conc, self.args.counts)
         row = dict(run=name, study=study, conc=conc, c_small=TABLE2[conc][0], seed=prep_seed,
+                   counts=self.args.counts, nlarge=nl, nsmall=ns,
                    en=coeffs[0], et=coeffs[1], wall_en=coeffs[2], wall_et=coeffs[3],
                    ncycle=ncycle, steps_per_fall=round(math.sqrt(2 * 0.003 / G0) * 125 * ncycle),
                    fps=fps, g=gz / G0, rho=rho, tc=tc, T=T, wall_s=round(wall, 1), ranks=self.args.np)
@@ -664,7 +675,7 @@ def claims(rows):
 
 
 def write_markdown(out, rows):
-    keys = ["run", "conc", "T", "en", "et", "wall_en", "wall_et", "steps_per_fall", "g", "rho",
+    keys = ["run", "conc", "nlarge", "nsmall", "T", "en", "et", "wall_en", "wall_et", "steps_per_fall", "g", "rho",
             "tc", "elastic_tc_share", "gb_coverage_mean", "gb_coverage_std",
             "gb_coverage_change", "gb_small_share", "alignment_start", "alignment_end",
             "transient_s",
@@ -676,7 +687,7 @@ def write_markdown(out, rows):
              "(grain boundaries: |psi6| < 0.7, sampled once per second; t*: interior maximum of alpha2, nan where it has none (then no van Hove function or strings); r*: "
              "last crossing of the van Hove function with its Gaussian; strings of 2 or more "
              "mobile particles, delta = 0.6 large diameters). Columns: concentration (% of the "
-             "covered area), shaking time (s), restitution, steps to fall one diameter, "
+             "covered area), numbers of large and small spheres (--counts), shaking time (s), restitution, steps to fall one diameter, "
              "gravity (g), density (kg/m^3), TC time (s) and share of the pair collisions and wall contacts it made elastic, "
              "grain-boundary coverage (mean, std over time, change from the first to the last "
              "second), the share of the small particles in grain boundaries, the alignment of "
@@ -918,6 +929,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=None,
                     help="runs at the same time (default: cores / ranks per run)")
     ap.add_argument("--seed", type=int, default=2012)
+    ap.add_argument("--counts", choices=["coverage", "table2"], default="coverage",
+                    help="the numbers of spheres: from the paper's coverages (default) or its "
+                    "Table 2 counts (19 more, about 85 %% coverage); the paper gives both")
     ap.add_argument("--replicas", type=int, default=None,
                     help="preparations per point from the seeds seed, seed+1, ... (default 1, "
                     "3 with --full): summary.md and the plots give mean +- standard error, and "
