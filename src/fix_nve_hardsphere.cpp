@@ -233,7 +233,7 @@ FixNVEHardsphere::~FixNVEHardsphere()
 
 int FixNVEHardsphere::setmask()
 {
-  return INITIAL_INTEGRATE | FINAL_INTEGRATE | PRE_NEIGHBOR;
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | PRE_EXCHANGE | PRE_NEIGHBOR;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -421,37 +421,42 @@ void FixNVEHardsphere::check_containment()
   if (!any_fixed_bound || output->thermo->lostflag != Thermo::ERROR) return;
   double **x = atom->x;
   const int dims = domain->dimension;
-  tagint worst = 0;
-  int wdim = 0;
-  for (int i = 0; i < atom->nlocal && worst == 0; i++) {
+  int out = -1, wdim = 0;    // this rank's first atom outside, and the dimension
+  for (int i = 0; i < atom->nlocal && out < 0; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     for (int d = 0; d < dims; d++)
       if ((domain->boundary[d][0] == 1 && x[i][d] < domain->boxlo[d]) ||
           (domain->boundary[d][1] == 1 && x[i][d] >= domain->boxhi[d])) {
-        worst = atom->tag[i];
+        out = i;
         wdim = d;
         break;
       }
   }
-  tagint first = worst > 0 ? worst : MAXTAGINT;
-  tagint all = first;
-  MPI_Allreduce(&first, &all, 1, MPI_LMP_TAGINT, MPI_MIN, world);
-  if (all == MAXTAGINT) return;
+  const tagint mine = out >= 0 ? atom->tag[out] : MAXTAGINT;
+  tagint first = mine;
+  MPI_Allreduce(&mine, &first, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (first == MAXTAGINT) return;
   double where[4] = {0.0, 0.0, 0.0, 0.0}, w[4];
-  if (worst == all)
-    for (int i = 0; i < atom->nlocal; i++)
-      if (atom->tag[i] == all) {
-        for (int d = 0; d < 3; d++) where[d] = x[i][d];
-        where[3] = wdim;
-      }
+  if (mine == first) {
+    for (int d = 0; d < 3; d++) where[d] = x[out][d];
+    where[3] = wdim;
+  }
   MPI_Allreduce(where, w, 4, MPI_DOUBLE, MPI_SUM, world);
   const int d = static_cast<int>(w[3]);
+  const char axis = "xyz"[d];
   error->all(FLERR,
              "Fix nve/hardsphere {}: atom {} left the box through its fixed {} boundary at step "
              "{} (at {:.6g} {:.6g} {:.6g}; the box is {:.6g} to {:.6g} in {}): a moving wall took "
              "it beyond the box, or nothing holds it in (a wall, or boundary s or m)",
-             id, all, "xyz"[d], update -> ntimestep, w[0], w[1], w[2], domain -> boxlo[d],
-             domain -> boxhi[d], "xyz"[d]);
+             id, first, axis, update->ntimestep, w[0], w[1], w[2], domain->boxlo[d],
+             domain->boxhi[d], axis);
+}
+
+// Only at reneighboring does LAMMPS drop atoms outside a fixed boundary: the check runs just
+// before (no reduction on the other steps).
+void FixNVEHardsphere::pre_exchange()
+{
+  check_containment();
 }
 
 void FixNVEHardsphere::reset_dt()
@@ -1461,8 +1466,6 @@ void FixNVEHardsphere::initial_integrate(int vflag)
                    st.cap_hits, update->ntimestep, maxevents, st.max_events, where,
                    nwarn == NWARN_MAX ? "; further warnings suppressed" : "");
   }
-
-  check_containment();
 
   // collisional virial: impulses averaged over the step (force = impulse / dt)
   v_init(vflag);

@@ -35,6 +35,7 @@ class FixNVEHardsphere : public Fix {
   void setup(int) override;
   void initial_integrate(int) override;
   void setup_pre_neighbor() override;
+  void pre_exchange() override;
   void pre_neighbor() override;
   void final_integrate() override;
   void reset_dt() override;

@@ -307,6 +307,17 @@ class Runner:
         if r.returncode != 0:
             sys.exit(f"hsanalyse {' '.join(args)} failed in {d}: {r.stderr}")
 
+    def rstar(self, d, outname, lag, sk):
+        """r* of the self van Hove function over lag frames (written to outname)."""
+        self.hs(d, outname, "vanhove", TRAJ, "--plane", "z", "--lag", str(lag), *sk)
+        return float(open(os.path.join(d, outname)).readline().split("r* = ")[1].split(")")[0])
+
+    def strings(self, d, outname, lag, rstar, sk):
+        """The strings over lag frames with mobility threshold rstar, per origin (a table)."""
+        self.hs(d, outname, "strings", TRAJ, "--plane", "z", "--lag", str(lag), "--rstar",
+                repr(rstar), *sk)
+        return np.loadtxt(os.path.join(d, outname), ndmin=2)
+
     def analyse(self, d, fps):
         """Grain boundaries, MSD and cage breaking, van Hove r*, strings, speeds."""
         res = {}
@@ -379,16 +390,12 @@ class Runner:
         res["msd_1s_mm2"] = float(msd[i1, 2] * 1e6)
         rstar = 0.0
         if tstar:
-            self.hs(d, "vanhove.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(tstar), *sk)
-            head = open(os.path.join(d, "vanhove.txt")).readline()
-            rstar = float(head.split("r* = ")[1].split(")")[0])
+            rstar = self.rstar(d, "vanhove.txt", tstar, sk)
             res["rstar_mm"] = rstar * 1e3
         if rstar > 0:
-            self.hs(d, "strings.txt", "strings", TRAJ, "--plane", "z", "--lag",
-                    str(tstar), "--rstar", repr(rstar), *sk)
+            st = self.strings(d, "strings.txt", tstar, rstar, sk)
             self.hs(d, "strings_hist.txt", "strings", TRAJ, "--plane", "z", "--lag",
                     str(tstar), "--rstar", repr(rstar), "--histogram", "1", *sk)
-            st = np.loadtxt(os.path.join(d, "strings.txt"), ndmin=2)
             res["mobile_per_frame"] = float(np.mean(st[:, 2]))
             res["strings_per_frame"] = float(np.mean(st[:, 3]))
             res["strings_ge2_per_frame"] = float(np.mean(st[:, 4]))
@@ -403,15 +410,10 @@ class Runner:
         # function at that lag: with single mobile particles and without
         lc = int(round(self.args.string_lag * fps))
         if 1 <= lc < nfr:
-            self.hs(d, "vanhove_common.txt", "vanhove", TRAJ, "--plane", "z", "--lag", str(lc),
-                    *sk)
-            head = open(os.path.join(d, "vanhove_common.txt")).readline()
-            rc = float(head.split("r* = ")[1].split(")")[0])
+            rc = self.rstar(d, "vanhove_common.txt", lc, sk)
             res["rstar_common_mm"] = rc * 1e3
             if rc > 0:
-                self.hs(d, "strings_common.txt", "strings", TRAJ, "--plane", "z", "--lag",
-                        str(lc), "--rstar", repr(rc), *sk)
-                st = np.loadtxt(os.path.join(d, "strings_common.txt"), ndmin=2)
+                st = self.strings(d, "strings_common.txt", lc, rc, sk)
                 w = st[:, 4] > 0
                 res["strings_common_all"] = float(np.mean(st[:, 3]))
                 res["strings_common_ge2"] = float(np.mean(st[:, 4]))
