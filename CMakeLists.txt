@@ -37,6 +37,7 @@ add_library(hskernels STATIC
   src/hs_event_queue.cpp
   src/hs_collision.cpp
   src/hs_contact.cpp
+  src/hs_contact_solve.cpp
   src/hs_event_engine.cpp
   src/hs_msd.cpp
   src/hs_psi6.cpp

@@ -49,7 +49,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int NPACK = 15;    // tag type x3 v3 w3 radius rmass lastcoll mask
+static constexpr int NPACK = 18;    // tag type x3 v3 w3 radius rmass lastcoll mask accel3
 static constexpr int NWARN_MAX = 10;
 static constexpr double NEVER = -1e300;
 
@@ -94,8 +94,10 @@ static bool read_only_fix(const char *style)
 
 FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), drift_mode(BALLISTIC), overlap_mode(OVERLAP_ERROR), vmin(0.0), tc(0.0),
-    maxevents(1000), shell(0.5), parallel_mode(REPLICATED), maxrounds(100), ghost_depth(4.0),
-    dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
+    maxevents(1000), shell(0.5), contacts(false), contact_gap(1e-6), contact_speed(0.0),
+    contact_tol(1e-10), contact_iter(1000), capture(2), captures_total(0.0), contact_warned(false),
+    contact_local(nullptr), contact_local_max(0), parallel_mode(REPLICATED), maxrounds(100),
+    ghost_depth(4.0), dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
     engine(new HardSphere::EventEngine), fwd(nullptr), anc(nullptr), fwd_mode(FWD_STATE),
     fwd_chunk(0), rbar(0.0), rounds_last(0), rounds_max(0), travel_max(0.0), travel_round(0.0),
     rmax_group(0.0), epoch_time(0.0), tnow(0.0), epoch_reset(true), set_built(-1), set_nlocal(-1),
@@ -185,6 +187,48 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
                    "or ignore",
                    arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "contact") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere contact", error);
+      contacts = utils::logical(FLERR, arg[iarg + 1], false, lmp) != 0;
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "contact_gap") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere contact_gap", error);
+      contact_gap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(contact_gap >= 0.0) || contact_gap > 0.1)
+        error->all(FLERR, iarg + 1,
+                   "Fix nve/hardsphere contact_gap = {} must be >= 0 and <= 0.1 (radii)",
+                   contact_gap);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "contact_speed") == 0) {
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, "fix nve/hardsphere contact_speed", error);
+      contact_speed = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(contact_speed >= 0.0) || !std::isfinite(contact_speed))
+        error->all(FLERR, iarg + 1,
+                   "Fix nve/hardsphere contact_speed = {} must be >= 0 (0: automatic)",
+                   contact_speed);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "contact_tol") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere contact_tol", error);
+      contact_tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(contact_tol >= 1e-15) || contact_tol > 0.1)
+        error->all(FLERR, iarg + 1,
+                   "Fix nve/hardsphere contact_tol = {} must be >= 1e-15 and <= 0.1", contact_tol);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "contact_iter") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere contact_iter", error);
+      contact_iter = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (contact_iter < 1 || contact_iter > 100000000)
+        error->all(FLERR, iarg + 1, "Fix nve/hardsphere contact_iter = {} must be >= 1 and <= 1e8",
+                   contact_iter);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "capture") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere capture", error);
+      capture = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (capture < 1 || capture > 1000000)
+        error->all(FLERR, iarg + 1, "Fix nve/hardsphere capture = {} must be >= 1 and <= 1e6",
+                   capture);
+      iarg += 2;
     } else {
       error->all(FLERR, iarg, "Unknown fix nve/hardsphere keyword: {}", arg[iarg]);
     }
@@ -199,18 +243,30 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   energy_global_flag = 1;
   thermo_energy = 1;
   vector_flag = 1;
-  size_vector = 13;
+  size_vector = 18;
   global_freq = 1;
   extvector = 0;
   virial_global_flag = 1;
   thermo_virial = 1;
   restart_global = 1;
   restart_peratom = 1;
+  if (contacts) {
+    // the enduring contacts of the last step, for dump local (listed by rank 0)
+    local_flag = 1;
+    local_freq = 1;
+    size_local_cols = 9;
+    size_local_rows = 0;
+  }
   create_attribute = 1;    // set_arrays() for atoms created later
   maxexchange = 1 + NANC;
   comm_forward = std::max(NFWD, 1 + HCHUNK * NHIST);
 
   for (double &s : step_stats) s = 0.0;
+  for (double &s : contact_stats) s = 0.0;
+  if (contacts && parallel_mode == DOMAIN)
+    error->all(FLERR,
+               "Fix nve/hardsphere contact yes works with parallel replicated only (parallel "
+               "domain does not hold enduring contacts yet)");
   for (double &s : totals) s = 0.0;
   for (double &s : virial) s = 0.0;    // thermo may read it before the first step sets it
 
@@ -228,6 +284,7 @@ FixNVEHardsphere::~FixNVEHardsphere()
   memory->destroy(lastcoll);
   memory->destroy(fwd);
   memory->destroy(anc);
+  memory->destroy(contact_local);
   delete engine;
 }
 
@@ -284,7 +341,14 @@ void FixNVEHardsphere::init()
   p.max_events_particle = maxevents;
   p.spin = spin;
   p.shell = shell;
+  p.contacts = contacts;
+  p.contact_gap = contact_gap;
+  p.contact_speed = contact_speed;
+  p.contact_tol = contact_tol;
+  p.contact_iter = contact_iter;
+  p.capture = capture;
   engine->set_params(p);
+  contact_warned = false;
   engine->set_coeffs(&pair->table());
   reset_dt();
 
@@ -602,6 +666,8 @@ void FixNVEHardsphere::gather(bool synced)
       b[12] = rmass[i];
       b[13] = lastcoll[i];
       b[14] = mask[i];
+      for (int d = 0; d < 3; d++)
+        b[15 + d] = contacts && !forces_zero ? atom->f[i][d] * force->ftm2v / rmass[i] : 0.0;
     }
     const int nprocs = comm->nprocs;
     counts.resize(nprocs);
@@ -700,6 +766,8 @@ void FixNVEHardsphere::gather(bool synced)
       emask[s] = static_cast<int>(b[14]);
       eown[s] = own ? 1 : 0;
     }
+  if (contacts)    // (the keys of the contact solve's memory)
+    for (int s = 0; s < n; s++) engine->tag[s] = etag[s];
   if (fresh) engine->invalidate();
   if (track && !fresh) engine->promise_changes(changed, props);
   engine_box();
@@ -1435,6 +1503,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
     if (update->ntimestep % REFRESH == 0) engine->invalidate();
     gather(engine_synced);
     // the drift covers [t - dt, t]: update->ntimestep is already the step being completed
+    if (contacts) fill_accel();
     st = engine->step(dtv, gdrift, current_time() - dtv);
     if (st.aborted) abort_step(st);
     scatter();
@@ -1452,6 +1521,22 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   totals[4] += st.tc_hits;
   totals[5] += st.cap_hits;
   totals[6] += st.expansions;
+  contact_stats[0] = static_cast<double>(st.contacts);
+  contact_stats[1] = static_cast<double>(st.groups);
+  contact_stats[2] = st.contact_sweeps;
+  contact_stats[3] = st.contact_residual;
+  captures_total += static_cast<double>(st.captures);
+  if (contacts) fill_contact_local();
+  if (st.unconverged > 0 && !contact_warned && comm->me == 0) {
+    contact_warned = true;
+    error->warning(FLERR,
+                   "Fix nve/hardsphere: {} group(s) of enduring contacts not solved to "
+                   "contact_tol = {} within contact_iter = {} sweeps at step {} (residual {:.3g} "
+                   "in velocity; the first group holds atom {}); further ones this run are "
+                   "counted in thermo only",
+                   st.unconverged, contact_tol, contact_iter, update->ntimestep,
+                   st.contact_residual, st.unconverged_tag);
+  }
 
   if (st.cap_hits > 0 && nwarn < NWARN_MAX && comm->me == 0) {
     const int s = st.max_events_index;
@@ -1473,6 +1558,72 @@ void FixNVEHardsphere::initial_integrate(int vflag)
     const double scale = 1.0 / (dtv * force->ftm2v);
     for (int k = 0; k < 6; k++) virial[k] = st.virial[k] * scale;
   }
+}
+
+// The enduring-contact solve needs the half kick that follows the step: the accelerations by
+// the forces of other styles (and by gravity in linear drift mode), per engine sphere.
+void FixNVEHardsphere::fill_accel()
+{
+  std::vector<double> &acc = engine->accel;
+  const bool kick_g = drift_mode == LINEAR;
+  if (forces_zero && !kick_g) {
+    acc.clear();
+    return;
+  }
+  const int n = engine->n;
+  acc.assign(3 * static_cast<size_t>(n), 0.0);
+  const bool one = comm->nprocs == 1 && static_cast<int>(atom_of_slot.size()) == n;
+  for (int s = 0; s < n; s++) {
+    double *a = &acc[3 * static_cast<size_t>(s)];
+    if (!forces_zero) {
+      if (one) {
+        const int i = atom_of_slot[s];
+        for (int d = 0; d < 3; d++) a[d] = atom->f[i][d] * force->ftm2v / atom->rmass[i];
+      } else {
+        const double *b = &recvbuf[(size_t) NPACK * order[s]];
+        for (int d = 0; d < 3; d++) a[d] = b[15 + d];
+      }
+    }
+    if (kick_g)
+      for (int d = 0; d < 3; d++) a[d] += gravity[d];
+  }
+}
+
+// The contacts the solve held in the last step, one row each: atom IDs of the two spheres (the
+// second 0 for a wall), the wall (its place among the walls of this fix, from 1; 0 for a pair),
+// the normal force on the second body, the magnitude of the tangential force, 1 if sliding,
+// and the unit normal from the first body to the second (the wall). Forces are the impulses
+// over the step divided by the step.
+void FixNVEHardsphere::fill_contact_local()
+{
+  const auto &rec = engine->contact_records();
+  const int nrows = comm->me == 0 ? static_cast<int>(rec.size()) : 0;
+  if (nrows > contact_local_max) {
+    contact_local_max = nrows;
+    memory->destroy(contact_local);
+    memory->create(contact_local, contact_local_max, size_local_cols,
+                   "nve/hardsphere:contact_local");
+  }
+  const double scale = 1.0 / (dtv * force->ftm2v);
+  for (int r = 0; r < nrows; r++) {
+    const auto &c = rec[r];
+    double *row = contact_local[r];
+    const double pn = c.P[0] * c.n[0] + c.P[1] * c.n[1] + c.P[2] * c.n[2];
+    double pt2 = 0.0;
+    for (int d = 0; d < 3; d++) {
+      const double t = c.P[d] - pn * c.n[d];
+      pt2 += t * t;
+    }
+    row[0] = static_cast<double>(c.a);
+    row[1] = c.b >= 0 ? static_cast<double>(c.b) : 0.0;
+    row[2] = c.b >= 0 ? 0.0 : static_cast<double>(-c.b);
+    row[3] = pn * scale;
+    row[4] = std::sqrt(pt2) * scale;
+    row[5] = c.sliding ? 1.0 : 0.0;
+    for (int d = 0; d < 3; d++) row[6 + d] = c.n[d];
+  }
+  size_local_rows = nrows;
+  array_local = contact_local;
 }
 
 void FixNVEHardsphere::final_integrate()
@@ -1563,7 +1714,7 @@ double FixNVEHardsphere::compute_scalar()
 
 double FixNVEHardsphere::compute_vector(int n)
 {
-  const double values[13] = {step_stats[0],
+  const double values[18] = {step_stats[0],
                              totals[0],
                              step_stats[1],
                              totals[1],
@@ -1575,8 +1726,13 @@ double FixNVEHardsphere::compute_vector(int n)
                              totals[5],
                              (double) rounds_last,
                              (double) rounds_max,
-                             comm_last * sizeof(double)};
-  return (n >= 0 && n < 13) ? values[n] : 0.0;
+                             comm_last * sizeof(double),
+                             contact_stats[0],
+                             contact_stats[1],
+                             contact_stats[2],
+                             contact_stats[3],
+                             captures_total};
+  return (n >= 0 && n < 18) ? values[n] : 0.0;
 }
 
 void FixNVEHardsphere::add_source(HardSphere::EventSource *s, const std::string &name)

@@ -79,6 +79,17 @@ class FixNVEHardsphere : public Fix {
   double vmin, tc;
   int maxevents;
   double shell;    // neighbour-shell margin in mean radii
+  // enduring contacts (EngineParams)
+  bool contacts;
+  double contact_gap, contact_speed, contact_tol;
+  int contact_iter, capture;
+  double contact_stats[4];    // contacts, groups, sweeps, residual of the last step
+  double captures_total;
+  bool contact_warned;    // a group did not converge in this run (warned once)
+  void fill_accel();
+  double **contact_local;    // per enduring contact (rank 0): atoms, wall, forces, normal
+  int contact_local_max;
+  void fill_contact_local();
   int parallel_mode;
   int maxrounds;         // domain mode: most replay rounds of one step
   double ghost_depth;    // domain mode: ghost atoms out to at least this many largest diameters

@@ -5,6 +5,8 @@
 
 #include "hs_event_engine.h"
 
+#include "hs_contact_solve.h"
+
 #include "hs_collision.h"
 #include "hs_contact.h"
 #include "hs_vec3.h"
@@ -344,7 +346,7 @@ HS_ALWAYS_INLINE double EventEngine::pair_time(int a, int b, const double *off, 
 void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
 {
 #ifdef HS_LANES
-  if (params_.lanes && !scripted(i)) {
+  if (params_.lanes && !scripted(i) && !has_excl(i)) {
     if (gabs_ != 0.0)
       predict_pairs_lanes<true>(i, t, skip, skip_img);
     else
@@ -356,10 +358,11 @@ void EventEngine::predict_pairs(int i, double t, int skip, int64_t skip_img)
   int bj = -1;
   int64_t bimg = 0;
   const double ri = radius[i], ti = sp_[i].texit;
-  const bool si = scripted(i);
+  const bool si = scripted(i), xi = has_excl(i);
   if (!voided(i))
     for (const Neighbour &e : nb_[i]) {
       if (e.j == skip && e.img == skip_img) continue;
+      if (xi && excluded(i, e.j, e.img)) continue;    // held by the contact solve
       const int j = e.j;
       if (si && scripted_[j]) continue;    // both follow their owners' histories
       if (voided(j)) continue;
@@ -581,7 +584,14 @@ void EventEngine::predict_source(int i, int s, double t, bool may_defer)
       if (q != s) next = std::min(next, sti[q]);
   }
   sources_[s]->defer = next;
+  int skipbuf[8], nskip = 0;
+  if (has_excl(i))
+    for (const Excl &e : excl_[i])
+      if (e.j == -1 - s && nskip < 8) skipbuf[nskip++] = static_cast<int>(e.img);
+  sources_[s]->skip = skipbuf;
+  sources_[s]->nskip = nskip;
   const double tc = sources_[s]->predict(i, w0, w1, xl, vl, radius[i], w);
+  sources_[s]->nskip = 0;
   if (tc >= w0 && tc < w1) {
     ts = std::max(tc, t);
     which = w;
@@ -694,7 +704,13 @@ void EventEngine::collide(int i, StepStats &st)
   double en = coeffs_ ? coeffs_->e_n(ta, tb) : 1.0;
   double et = (coeffs_ && params_.spin) ? coeffs_->e_t(ta, tb) : 1.0;
   const double tabs = epoch_ + t;
-  if (events[a] >= params_.max_events_particle || events[b] >= params_.max_events_particle) {
+  // a pair that collides again and again in one step is captured: this collision is plastic
+  // and the pair is held by the contact solve from the next step on
+  const bool cap = params_.contacts && !local_ && count_hit({tag[a], tag[b], img});
+  if (cap) {
+    en = 0.0;
+    if (tally) st.captures++;
+  } else if (events[a] >= params_.max_events_particle || events[b] >= params_.max_events_particle) {
     en = et = 1.0;
     if (tally) st.cap_hits++;
   } else if (en != 1.0) {
@@ -764,6 +780,18 @@ void EventEngine::collide(int i, StepStats &st)
   if (local_) {
     if (owned[a]) met_[b] = 1;
     if (owned[b]) met_[a] = 1;
+  }
+  if (any_excl_) {
+    release(a);
+    release(b);
+  }
+  if (cap) {
+    // the two now move together along the normal: nothing between them until one of them
+    // meets something else
+    exclude(a, b, img);
+    exclude(b, a, img_ba);
+    Memo &m = memo_[{tag[a], tag[b], img}];
+    m.captured = true;
   }
   // the pair itself separates: it cannot meet again before one of them has another event.
   // Shells first: each pair prediction needs both spheres' exit times.
@@ -841,6 +869,10 @@ void EventEngine::collide_source(int i, int s, StepStats &st)
     st.max_events = events[i];
     st.max_events_index = i;
   }
+  if (any_excl_) release(i);
+  if (params_.contacts && !local_ && sources_[s]->capturable(swhich_[k]) &&
+      count_hit({tag[i], -1 - s, swhich_[k]}))
+    capture_source(i, s, swhich_[k], t, st);
   record(i, t, -1 - s, ZERO_IMAGE);
   predict(i, t);
 }
@@ -1198,6 +1230,8 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   } else
     rebase(tend_, st);
   const double tend = t0 + T - epoch_;
+  tend_step_ = tend;
+  if (params_.contacts && !local_) contact_phase(tend_, st);
 
   const double limit = params_.max_events_factor * (n + 100.0);
   int64_t handled = 0;
@@ -1247,6 +1281,17 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   for (int i = 0; i < n; i++) {
     double *xi = &x[3 * i], *vi = &v[3 * i];
     state_at(i, tend, xi, vi);
+    if (any_excl_ || !kicked_.empty()) {
+      if (i < static_cast<int>(kicked_.size()) && kicked_[i]) {
+        // the solve's kick comes off: the velocity at the step end (before the caller's half
+        // kick by the forces)
+        const double k0 = dot3(vi, vi);
+        for (int d = 0; d < 3; d++) vi[d] -= kick_[3 * i + d];
+        const double de = 0.5 * mass[i] * (k0 - dot3(vi, vi));
+        st.dissipated += de;
+        st.contact_dissipated += de;
+      }
+    }
     const int *k = &shift_[3 * i];
     if (k[0] | k[1] | k[2])
       for (int d = 0; d < 3; d++) xi[d] += k[d] * len_[d];
@@ -1254,6 +1299,28 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     copy3(vi, &vout_[3 * i]);
   }
   tend_ = tend;
+  if (params_.contacts && !local_) {
+    for (int i = 0; i < n && any_excl_; i++) excl_[i].clear();
+    any_excl_ = false;
+    hits_.clear();
+    // the kicked spheres continue from what was handed out (the solve's kick off): re-anchored
+    // there and predicted again
+    std::vector<int> moved;
+    for (int i = 0; i < static_cast<int>(kicked_.size()) && i < n; i++)
+      if (kicked_[i]) {
+        advance(i, tend);
+        for (int d = 0; d < 3; d++) sp_[i].v[d] = vout_[3 * i + d];
+        count_[i]++;
+        moved.push_back(i);
+      }
+    for (int i : moved) predict_shell(i, tend);
+    for (int i : moved) {
+      for (int s = 0; s < ns_; s++) predict_source(i, s, tend);
+      predict_pairs(i, tend, -1, 0);
+      update_key(i);
+    }
+    kicked_.assign(n, 0);
+  }
   if (local_) {
     clear_scripts();
     wprev_ = w;
@@ -1313,6 +1380,371 @@ std::vector<EventEngine::Overlap> EventEngine::find_overlaps(double tol, int max
     });
   }
   return out;
+}
+
+}    // namespace HardSphere
+
+/* ----------------------------------------------------------------------
+   enduring contacts (hs_contact_solve.h)
+------------------------------------------------------------------------- */
+
+namespace HardSphere {
+
+void EventEngine::exclude(int i, int j, int64_t img)
+{
+  if (excl_.size() < static_cast<size_t>(n)) excl_.resize(n);
+  if (!excluded(i, j, img)) excl_[i].push_back({j, img});
+  any_excl_ = true;
+}
+
+// Sphere i's trajectory changed (an event): the contacts the solve held for it become
+// collisions again, on both sides (its partners predict nothing with it before their own
+// next change; i predicts them all now).
+void EventEngine::release(int i)
+{
+  if (!has_excl(i)) return;
+  for (const Excl &e : excl_[i]) {
+    if (e.j < 0) continue;
+    std::vector<Excl> &o = excl_[e.j];
+    const int64_t back = negate_image(e.img);
+    for (size_t k = 0; k < o.size(); k++)
+      if (o[k].j == i && o[k].img == back) {
+        o.erase(o.begin() + static_cast<long>(k));
+        break;
+      }
+  }
+  excl_[i].clear();
+}
+
+bool EventEngine::count_hit(const CKey &k)
+{
+  return ++hits_[k] >= params_.capture;
+}
+
+// Sphere i collided again and again with a flat still or moving surface in this step: it is set
+// to leave it at the speed with which gravity brings it back to zero gap exactly at the step's
+// end, the contact is held until then and endures from the next step on.
+void EventEngine::capture_source(int i, int s, int which, double t, StepStats &st)
+{
+  const double rem = tend_step_ - t;
+  if (!(rem > 0.0)) return;
+  SourcePoint pts[8];
+  const int np = sources_[s]->contact_points(i, epoch_ + t, rem, sp_[i].x, radius[i],
+                                             1e-3 * radius[i], pts, 8);
+  const SourcePoint *p = nullptr;
+  for (int k = 0; k < np; k++)
+    if (pts[k].which == which) p = &pts[k];
+  if (!p) return;
+  double *v = sp_[i].v;
+  const double press = std::max(0.0, dot3(g_, p->n));
+  const double target = 0.5 * press * rem;
+  double u[3];
+  for (int d = 0; d < 3; d++) u[d] = v[d] - p->vwall[d];
+  const double usep = -dot3(u, p->n);
+  const double dv = target - usep;    // along -n
+  const double k0 = dot3(v, v);
+  axpy3(-dv, p->n, v);
+  const double de = 0.5 * mass[i] * (k0 - dot3(v, v));
+  const bool tally = !local_ || owned[i];
+  if (tally) {
+    st.dissipated += de;
+    st.contact_dissipated += de;
+    st.captures++;
+    const double J[3] = {mass[i] * dv * p->n[0], mass[i] * dv * p->n[1], mass[i] * dv * p->n[2]};
+    sources_[s]->contact_impulse(which, J);
+  }
+  exclude(i, -1 - s, which);
+  memo_[{tag[i], -1 - s, which}].captured = true;
+}
+
+// The gap the solve works with: an open gap may close within the step; an overlap within
+// round-off (OVERLAP_SLOP of the radius r) is only kept from deepening, a deeper one is pushed
+// out in one step. (Pushing out round-off overlaps would load closed loops of contacts, such as
+// a sphere row between two walls, without bound: their gaps cannot all open.)
+static double solve_gap(double gap, double r)
+{
+  constexpr double OVERLAP_SLOP = 1e-10;
+  if (gap >= 0.0) return gap;
+  const double slop = OVERLAP_SLOP * r;
+  return gap < -slop ? gap + slop : 0.0;
+}
+
+void EventEngine::set_contact_memory(const std::vector<ContactRecord> &m)
+{
+  memo_.clear();
+  for (const ContactRecord &r : m) {
+    Memo &e = memo_[{r.a, r.b, static_cast<int64_t>(r.which)}];
+    copy3(r.P, e.P);
+    e.captured = false;
+  }
+}
+
+// The contact solve at the step start t: find the enduring contacts, solve each connected
+// group, and kick its spheres (Moreau-Jean, theta = 1: the end velocity v = v_free + P / m
+// satisfies the contact laws, and the drift covers T v exactly: the spheres start it at
+// v - g T / 2, and (g + a) T / 2 comes off at the hand-out, a being the caller's forces per
+// mass, which it kicks by half after the step).
+void EventEngine::contact_phase(double t, StepStats &st)
+{
+  const double T = T_;
+  std::map<CKey, Memo> old;
+  old.swap(memo_);
+  records_.clear();
+  if (excl_.size() < static_cast<size_t>(n)) excl_.resize(n);
+  kicked_.assign(n, 0);
+  kick_.assign(3 * static_cast<size_t>(n), 0.0);
+  const bool has_accel = accel.size() == 3 * static_cast<size_t>(n);
+  double amax = 0.0;
+  if (has_accel)
+    for (int i = 0; i < n; i++)
+      amax = std::max(amax, std::sqrt(dot3(&accel[3 * i], &accel[3 * i])));
+  double asrc = 0.0;
+  for (EventSource *src : sources_) asrc = std::max(asrc, src->accel_bound());
+  const double vc = params_.contact_speed > 0.0 ? params_.contact_speed
+                                                : 2.0 * (gabs_ + amax + asrc) * T;
+  // states at t
+  std::vector<double> xs(3 * static_cast<size_t>(n)), vs(3 * static_cast<size_t>(n));
+  for (int i = 0; i < n; i++) state_at(i, t, &xs[3 * i], &vs[3 * i]);
+
+  struct Cand {
+    CKey key;
+    ContactPoint c;
+    double gap;    // the true gap
+    int i, j;      // spheres (j < 0: source -1 - j)
+    int64_t img;
+  };
+  std::vector<Cand> cand;
+  const double gtol = params_.contact_gap;
+  for (int i = 0; i < n; i++) {
+    const double *xi = &xs[3 * i], *vi = &vs[3 * i];
+    for (const Neighbour &e : nb_[i]) {
+      const int j = e.j;
+      if (!first(i, j)) continue;
+      const double sigma = radius[i] + radius[j];
+      double off[3];
+      offset(e.img, off);
+      const double *xj = &xs[3 * j], *vj = &vs[3 * j];
+      const double dx[3] = {xj[0] + off[0] - xi[0], xj[1] + off[1] - xi[1], xj[2] + off[2] - xi[2]};
+      const double dist = std::sqrt(dot3(dx, dx));
+      const double gap = dist - sigma;
+      if (gap > 0.5 * gtol * sigma || !(dist > 0.0)) continue;
+      const double nrm[3] = {dx[0] / dist, dx[1] / dist, dx[2] / dist};
+      const double un =
+          (vj[0] - vi[0]) * nrm[0] + (vj[1] - vi[1]) * nrm[1] + (vj[2] - vi[2]) * nrm[2];
+      const CKey key{tag[i], tag[j], e.img};
+      if (-un > vc && old.find(key) == old.end()) continue;
+      Cand c;
+      c.key = key;
+      c.i = i;
+      c.j = j;
+      c.img = e.img;
+      copy3(nrm, c.c.n);
+      c.c.ra = radius[i];
+      c.c.rb = radius[j];
+      c.gap = gap;
+      c.c.gap = solve_gap(gap, 0.5 * sigma);
+      const int ti = type[i], tj = type[j];
+      c.c.rough = params_.spin && coeffs_ && coeffs_->e_t(ti, tj) != 1.0;
+      c.c.mu = coeffs_ ? coeffs_->friction(ti, tj) : INF;
+      cand.push_back(c);
+    }
+    for (int s = 0; s < ns_; s++) {
+      if (gate_.size() == static_cast<size_t>(n) * ns_ &&
+          gate_[static_cast<size_t>(i) * ns_ + s] == 2)
+        continue;
+      SourcePoint pts[8];
+      const int np =
+          sources_[s]->contact_points(i, epoch_ + t, T, xi, radius[i], gtol * radius[i], pts, 8);
+      for (int k = 0; k < np; k++) {
+        const SourcePoint &p = pts[k];
+        const double un = (p.vwall[0] - vi[0]) * p.n[0] + (p.vwall[1] - vi[1]) * p.n[1] +
+            (p.vwall[2] - vi[2]) * p.n[2];
+        const CKey key{tag[i], -1 - s, p.which};
+        if (-un > vc && old.find(key) == old.end()) continue;
+        Cand c;
+        c.key = key;
+        c.i = i;
+        c.j = -1 - s;
+        c.img = p.which;
+        copy3(p.n, c.c.n);
+        c.c.ra = radius[i];
+        c.c.rb = 0.0;
+        copy3(p.vwall, c.c.vb);
+        c.gap = p.gap;
+        c.c.gap = solve_gap(p.gap, radius[i]);
+        c.c.rough = params_.spin && p.rough;
+        c.c.mu = p.mu;
+        cand.push_back(c);
+      }
+    }
+  }
+  if (cand.empty()) return;
+  std::sort(cand.begin(), cand.end(), [](const Cand &a, const Cand &b) {
+    return a.key < b.key;
+  });
+
+  // bodies (spheres with an enduring contact) and groups (union-find over pair contacts)
+  std::vector<int> body_of(n, -1), sphere_of;
+  auto body = [&](int i) {
+    if (body_of[i] < 0) {
+      body_of[i] = static_cast<int>(sphere_of.size());
+      sphere_of.push_back(i);
+    }
+    return body_of[i];
+  };
+  for (Cand &c : cand) {
+    c.c.a = body(c.i);
+    c.c.b = c.j >= 0 ? body(c.j) : -1;
+  }
+  const int nb = static_cast<int>(sphere_of.size());
+  std::vector<int> parent(nb);
+  for (int b = 0; b < nb; b++) parent[b] = b;
+  std::function<int(int)> find = [&](int b) {
+    while (parent[b] != b) b = parent[b] = parent[parent[b]];
+    return b;
+  };
+  for (const Cand &c : cand)
+    if (c.c.b >= 0) {
+      const int ra = find(c.c.a), rb = find(c.c.b);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  std::vector<ContactBody> bodies(nb);
+  for (int b = 0; b < nb; b++) {
+    const int i = sphere_of[b];
+    ContactBody &B = bodies[b];
+    const double *vi = &vs[3 * i];
+    for (int d = 0; d < 3; d++) {
+      const double a = has_accel ? accel[3 * i + d] : 0.0;
+      B.v[d] = vi[d] + g_[d] * T + 0.5 * a * T;
+      B.w[d] = w[3 * i + d];
+    }
+    B.invm = 1.0 / mass[i];
+    B.invI = params_.spin ? 1.0 / (0.4 * mass[i] * radius[i] * radius[i]) : 0.0;
+  }
+  std::vector<ContactPoint> cps(cand.size());
+  std::vector<int> group_of_root(nb, -1);
+  std::vector<std::vector<int>> groups;
+  for (size_t k = 0; k < cand.size(); k++) {
+    cps[k] = cand[k].c;
+    auto it = old.find(cand[k].key);
+    if (it != old.end()) copy3(it->second.P, cps[k].P);
+    const int r = find(cps[k].a);
+    if (group_of_root[r] < 0) {
+      group_of_root[r] = static_cast<int>(groups.size());
+      groups.emplace_back();
+    }
+    groups[group_of_root[r]].push_back(static_cast<int>(k));
+  }
+  double vscale = vc;
+  for (const ContactBody &B : bodies) vscale = std::max(vscale, std::sqrt(dot3(B.v, B.v)));
+  if (!(vscale > 0.0)) vscale = 1.0;
+  const double tol = params_.contact_tol * vscale;
+  // within a group from the top down along gravity (ties and no gravity: by atom IDs): the
+  // forward sweeps carry the weight down a stack and the backward ones the floor's answer up
+  // (shock propagation), and the impulses grow without overshoot, which in a hyperstatic group
+  // (a wedge) would leave redundant contacts loaded
+  if (gabs_ > 0.0) {
+    std::vector<double> height(cand.size());
+    for (size_t k = 0; k < cand.size(); k++) {
+      const double *xa = &xs[3 * cand[k].i];
+      double q[3];
+      for (int d = 0; d < 3; d++) q[d] = xa[d] + cps[k].ra * cps[k].n[d];
+      height[k] = -dot3(q, g_) / gabs_;
+    }
+    for (std::vector<int> &g : groups)
+      std::stable_sort(g.begin(), g.end(), [&](int a, int b) {
+        return height[a] > height[b];
+      });
+  }
+  for (std::vector<int> &g : groups) {
+    // small groups for the least impulses (proximal iterations: the loads of equally compliant
+    // contacts where the contact laws leave them open), with room for their slower start;
+    // large ones by plain PGS
+    const bool small = static_cast<int>(g.size()) <= SMALL_GROUP;
+    const ContactSolveResult r = solve_contacts(
+        bodies, cps, g, T, tol, small ? 100 * params_.contact_iter : params_.contact_iter,
+        small ? 0.1 : 0.0);
+    st.contact_sweeps = std::max(st.contact_sweeps, r.iterations);
+    st.contact_residual = std::max(st.contact_residual, r.residual);
+    if (!r.converged) {
+      if (st.unconverged == 0) st.unconverged_tag = cand[g[0]].key.a;
+      st.unconverged++;
+    }
+  }
+  st.groups += static_cast<int64_t>(groups.size());
+  st.contacts += static_cast<int64_t>(cand.size());
+
+  // the kicks: the drift starts at v - g T / 2 (the spin takes its end value at once)
+  for (int b = 0; b < nb; b++) {
+    const int i = sphere_of[b];
+    const ContactBody &B = bodies[b];
+    const double *vi = &vs[3 * i];
+    double *wi = &w[3 * i];
+    double k0 = mass[i] * dot3(vi, vi), k1 = 0.0;
+    if (params_.spin) k0 += 0.4 * mass[i] * radius[i] * radius[i] * dot3(wi, wi);
+    Sphere &p = sp_[i];
+    for (int d = 0; d < 3; d++) {
+      const double a = has_accel ? accel[3 * i + d] : 0.0;
+      p.x[d] = xs[3 * i + d];
+      p.v[d] = B.v[d] - 0.5 * g_[d] * T;
+      kick_[3 * i + d] = 0.5 * (g_[d] + a) * T;
+      if (params_.spin) wi[d] = B.w[d];
+    }
+    k1 = mass[i] * dot3(p.v, p.v);
+    if (params_.spin) k1 += 0.4 * mass[i] * radius[i] * radius[i] * dot3(wi, wi);
+    p.t = t;
+    count_[i]++;
+    kicked_[i] = 1;
+    st.dissipated += 0.5 * (k0 - k1);
+    st.contact_dissipated += 0.5 * (k0 - k1);
+  }
+  // the contacts held: no collisions between them in this step; their impulses remembered,
+  // tallied (virial, the sources' forces) and reported
+  for (size_t k = 0; k < cand.size(); k++) {
+    const Cand &c = cand[k];
+    const ContactPoint &cp = cps[k];
+    Memo &m = memo_[c.key];
+    copy3(cp.P, m.P);
+    m.captured = false;
+    if (c.j >= 0) {
+      exclude(c.i, c.j, c.img);
+      exclude(c.j, c.i, negate_image(c.img));
+      // r_ab (x) J_a with r_ab = -(x_b - x_a) = -n |r|, J_a = -P
+      double dx[3];
+      for (int d = 0; d < 3; d++) dx[d] = cp.n[d] * (cp.ra + cp.rb + cp.gap);
+      st.virial[0] += dx[0] * cp.P[0];
+      st.virial[1] += dx[1] * cp.P[1];
+      st.virial[2] += dx[2] * cp.P[2];
+      st.virial[3] += dx[0] * cp.P[1];
+      st.virial[4] += dx[0] * cp.P[2];
+      st.virial[5] += dx[1] * cp.P[2];
+    } else {
+      st.wall_contacts++;
+      exclude(c.i, c.j, c.img);
+      sources_[-1 - c.j]->contact_impulse(static_cast<int>(c.img), cp.P);
+    }
+    ContactRecord r;
+    r.a = c.key.a;
+    r.b = c.key.b;
+    r.which = c.j >= 0 ? 0 : static_cast<int>(c.img);
+    copy3(cp.P, r.P);
+    copy3(cp.n, r.n);
+    r.gap = cand[k].gap;
+    const double pn = dot3(cp.P, cp.n);
+    double pt[3];
+    for (int d = 0; d < 3; d++) pt[d] = cp.P[d] - pn * cp.n[d];
+    r.sliding = cp.rough && std::isfinite(cp.mu) &&
+        std::sqrt(dot3(pt, pt)) >= cp.mu * pn * (1.0 - 1e-9) && pn > 0.0;
+    records_.push_back(r);
+  }
+  // the kicked spheres predicted again (after all of them changed)
+  for (int b = 0; b < nb; b++) predict_shell(sphere_of[b], t);
+  for (int b = 0; b < nb; b++) {
+    const int i = sphere_of[b];
+    for (int s = 0; s < ns_; s++) predict_source(i, s, t);
+    predict_pairs(i, t, -1, 0);
+    update_key(i);
+  }
 }
 
 }    // namespace HardSphere

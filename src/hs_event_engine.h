@@ -53,6 +53,8 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <unordered_map>
 #include <vector>
 
 namespace HardSphere {
@@ -92,8 +94,20 @@ struct EngineParams {
   double source_horizon = 2.0;       // sources predict this many steps ahead at most
   bool defer_sources = true;         // a source's search may wait for the sphere's next event
                                      // (the same bits either way; false: for tests)
-  bool lanes = true;                 // pair predictions two neighbours at a time (SSE2), the
-                                     // same bits as one at a time (false: for tests)
+  // enduring contacts (hs_contact_solve.h): contacts within contact_gap (in units of the mean
+  // radius of the pair, or of the sphere's for a wall) that approach slower than contact_speed
+  // (0: twice the speed that gravity, the forces and the walls' motion give in a step), that
+  // endured in the last step, or that collided 'capture' times in it, are held by one
+  // contact-dynamics solve per step instead of collisions (replicated mode only)
+  bool contacts = false;
+  double contact_gap = 1e-6;
+  double contact_speed = 0.0;
+  int contact_iter = 1000;       // most sweeps of one group
+  double contact_tol = 1e-10;    // a group is solved when no sweep changes a contact velocity
+                                 // by more than this times the step's speed scale
+  int capture = 2;               // collisions of one contact in one step that make it endure
+  bool lanes = true;             // pair predictions two neighbours at a time (SSE2), the
+                                 // same bits as one at a time (false: for tests)
 };
 
 struct StepStats {
@@ -115,6 +129,17 @@ struct StepStats {
   double first_conflict = 1e300;            // time of the first
   double dissipated = 0.0;                  // kinetic energy lost
   double virial[6] = {0, 0, 0, 0, 0, 0};    // sum over collisions of r_ij (x) J_i, owned only
+  // enduring contacts (EngineParams::contacts)
+  int64_t contacts = 0;             // contacts held by the solve (pairs and walls)
+  int64_t wall_contacts = 0;        //   of which with sources
+  int64_t groups = 0;               // connected groups of them
+  int64_t captures = 0;             // contacts made enduring within the step (repeated collisions)
+  int contact_sweeps = 0;           // most sweeps of one group
+  double contact_residual = 0.0;    // largest final residual of a group (velocity)
+  int64_t unconverged = 0;          // groups that reached contact_iter sweeps
+  int64_t unconverged_tag = -1;     //   the smallest atom ID of the first of them
+  double contact_dissipated =
+      0.0;    // kinetic energy lost by the solve and captures (in dissipated)
 };
 
 // What the engine tells an event source when it resolves one of its events: the guards of the
@@ -125,6 +150,17 @@ struct SourceContact {
   bool capped = false;       // the sphere reached max_events_particle: elastic
   bool spin = false;         // tangential impulses and spins are active
   bool tally = true;         // count the contact in the source's tallies (owned spheres)
+};
+
+// A contact of a sphere with a source at a given instant, for the enduring-contact solve.
+struct SourcePoint {
+  int which = 0;              // the source's sub-surface (as in predict and resolve)
+  double n[3] = {0, 0, 1};    // unit normal from the sphere centre towards the contact point
+  double gap = 0.0;           // distance of the sphere's surface from the source's (< 0: overlap)
+  double vwall[3] = {0, 0, 0};    // the source's material velocity at the contact point, as its
+                                  // mean over the step (so that the gap at the step end is exact)
+  double mu = std::numeric_limits<double>::infinity();
+  bool rough = false;    // tangential impulses
 };
 
 struct SourceResult {
@@ -143,6 +179,16 @@ class EventSource {
   // which it is sure of no contact, and is asked again then (same window, same trajectory:
   // the same contacts). 1e300: search now.
   double defer = 1e300;
+  // Set by the engine before each predict(): sub-surfaces ('which') whose contact with this
+  // sphere the enduring-contact solve holds in this step; predict() ignores them.
+  const int *skip = nullptr;
+  int nskip = 0;
+  bool skipped(int which) const
+  {
+    for (int k = 0; k < nskip; k++)
+      if (skip[k] == which) return true;
+    return false;
+  }
 
   virtual ~EventSource() = default;
   // Once per step (before its drifts), with the absolute start time and the step length.
@@ -170,6 +216,25 @@ class EventSource {
   // (a rough surface, e_t != 1): the integrator then carries spins even when every pair is
   // smooth.
   virtual bool rough() const { return false; }
+  // Enduring contacts: the sub-surfaces within 'tol' of sphere i (lab position x, absolute time
+  // t, the step ahead of length T) that can hold an enduring contact (a surface whose gap at the
+  // step end follows from the sphere's displacement and the source's mean velocity), at most
+  // maxout of them in out. Default: none (the source's contacts stay collisions).
+  virtual int contact_points(int /*i*/, double /*t*/, double /*T*/, const double * /*x*/,
+                             double /*radius*/, double /*tol*/, SourcePoint * /*out*/,
+                             int /*maxout*/)
+  {
+    return 0;
+  }
+  // Whether repeated collisions of a sphere with sub-surface 'which' may be captured (the
+  // sphere set to return to zero gap at the step end under gravity alone): a still or
+  // translating flat surface.
+  virtual bool capturable(int /*which*/) const { return false; }
+  // The impulse J given to the source at sub-surface 'which' by the solve over the step (for
+  // its force tallies); tally: count it (owned spheres).
+  virtual void contact_impulse(int /*which*/, const double * /*J*/) {}
+  // A bound of the acceleration of the source's surfaces (0: still or uniform motion).
+  virtual double accel_bound() const { return 0.0; }
   // Apply the contact of sphere i at time t; x, v, w are lab values and v, w are updated.
   virtual SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
                                double mass, double radius, const SourceContact &c) = 0;
@@ -202,6 +267,9 @@ class EventEngine {
   std::vector<int> mask;                 // n, group bits (read by event sources)
   std::vector<int64_t> tag;              // n, atom IDs (order of pair arithmetic); default index
   std::vector<int> image;                // 3n, local mode: image of each copy (x + image L)
+  std::vector<double> accel;             // 3n or empty: acceleration of each sphere by forces the
+                                         // caller applies in half kicks around step() (read by
+                                         // the enduring-contact solve)
   std::vector<double> anchor_t;          // n, local mode: x, v are each sphere's anchor (its
                                          // state after its last change), at this time
                                          // (relative to the epoch)
@@ -310,6 +378,19 @@ class EventEngine {
   // Advance all spheres from absolute time t0 to t0 + T under acceleration g (may be null).
   // Returns the statistics of this step.
   StepStats step(double T, const double *g, double t0);
+
+  // Enduring contacts held in the last step: the atom IDs (b < 0: -1 - source index, with the
+  // sub-surface in 'which'), the impulse on b over the step, the normal from a to b, the gap
+  // at the step start, and whether it slides (the friction cap is reached).
+  struct ContactRecord {
+    int64_t a, b;
+    int which;
+    double P[3], n[3], gap;
+    bool sliding;
+  };
+  const std::vector<ContactRecord> &contact_records() const { return records_; }
+  // The warm-start memory (restart files): the contacts of the last step with their impulses
+  void set_contact_memory(const std::vector<ContactRecord> &m);
 
   // Pairs (i, j, image offset) overlapping by more than tol * (R_i + R_j); for input checks.
   struct Overlap {
@@ -482,6 +563,51 @@ class EventEngine {
     int k;
   };
   std::vector<Candidate> cand_;
+  // enduring contacts
+  struct Excl {
+    int j;          // partner sphere, or -1 - source
+    int64_t img;    // its packed image (pair) or the sub-surface (source)
+  };
+  std::vector<std::vector<Excl>> excl_;    // per sphere: contacts held by the solve this step
+  bool any_excl_ = false;
+  std::vector<char> kicked_;    // per sphere: kicked by the solve this step
+  std::vector<double> kick_;    // 3n: taken off at the hand-out ((g + a) T / 2)
+  struct CKey {
+    int64_t a, b, c;
+    bool operator<(const CKey &o) const
+    {
+      return a < o.a || (a == o.a && (b < o.b || (b == o.b && c < o.c)));
+    }
+    bool operator==(const CKey &o) const { return a == o.a && b == o.b && c == o.c; }
+  };
+  struct CKeyHash {
+    size_t operator()(const CKey &k) const
+    {
+      return static_cast<size_t>(k.a * 0x9E3779B97F4A7C15ULL ^ (k.b + 0x632BE59BD9B4E019ULL) * 31 ^
+                                 k.c * 1000003);
+    }
+  };
+  struct Memo {
+    double P[3];
+    bool captured;
+  };
+  std::map<CKey, Memo> memo_;                       // enduring in the last step, or captured in it
+  std::unordered_map<CKey, int, CKeyHash> hits_;    // collisions of each contact in this step
+  std::vector<ContactRecord> records_;
+  double tend_step_ = 0.0;    // end of the current step (internal time)
+  bool has_excl(int i) const { return any_excl_ && !excl_[i].empty(); }
+  bool excluded(int i, int j, int64_t img) const
+  {
+    for (const Excl &e : excl_[i])
+      if (e.j == j && e.img == img) return true;
+    return false;
+  }
+  void exclude(int i, int j, int64_t img);
+  void release(int i);    // sphere i's trajectory changed: its contacts are collisions again
+  void contact_phase(double t, StepStats &st);
+  static constexpr int SMALL_GROUP = 64;    // groups solved for the least impulses
+  bool count_hit(const CKey &k);            // counts a collision; true when it is to be captured
+  void capture_source(int i, int s, int which, double t, StepStats &st);
   void predict_source(int i, int s, double t, bool may_defer = false);
   void predict_shell(int i, double t);
   void predict(int i, double t, int skip = -1, int64_t skip_img = 0);

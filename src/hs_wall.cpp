@@ -597,6 +597,7 @@ double Wall::predict(int i, double t, double tend, const double *x, const double
   }
   for (size_t s = 0; s < surfaces.size(); s++) {
     if (!active_[s]) continue;
+    if (nskip > 0 && skipped(static_cast<int>(s))) continue;    // held by the contact solve
     const WallSurface &w = surfaces[s];
     if (w.kind == WallSurface::PLANE && (still || osc)) {
       // out of reach until tend: the gap's lower bound f + min(f', 0) L - M L^2 / 2 stays
@@ -808,6 +809,71 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
     impulse_total[3 * which + k] -= res.impulse[k];
   }
   return out;
+}
+
+// Enduring contacts: planes (still, translating or oscillating: the gap at the step end is the
+// start gap plus the normal displacement relative to the plane's mean velocity, exactly) and
+// still cylinders (whose curvature the linear gap ignores: a sphere sliding a distance s along
+// the inside of one overlaps it by at most about s^2 / (2 (Rc - R)) at the step end, which the
+// next step's solve removes).
+int Wall::contact_points(int i, double t, double T, const double *x, double radius, double tol,
+                         SourcePoint *out, int maxout)
+{
+  if (mask && !((*mask)[i] & groupbit)) return 0;
+  int np = 0;
+  double d0[3], d1[3];
+  displacement(t, d0);
+  displacement(t + T, d1);
+  for (size_t s = 0; s < surfaces.size() && np < maxout; s++) {
+    if (!active_[s]) continue;
+    const WallSurface &w = surfaces[s];
+    const bool plane = w.kind == WallSurface::PLANE;
+    const bool cyl = w.kind == WallSurface::CYLINDER && motion.kind == WallMotion::STATIC;
+    if (!plane && !cyl) continue;
+    const double y[3] = {x[0] - d0[0] - w.p[0], x[1] - d0[1] - w.p[1], x[2] - d0[2] - w.p[2]};
+    const double gp = gap_at(w, y, radius);
+    if (!(gp <= tol)) continue;
+    SourcePoint &p = out[np];
+    p.which = static_cast<int>(s);
+    p.gap = gp;
+    if (plane) {
+      for (int k = 0; k < 3; k++) p.n[k] = -w.n[k];
+    } else {
+      double yp[3];
+      perp(y, w.n, yp);
+      const double r = norm3(yp);
+      if (!(r > 0.0)) continue;
+      for (int k = 0; k < 3; k++) p.n[k] = (w.inside ? 1.0 : -1.0) * yp[k] / r;
+    }
+    for (int k = 0; k < 3; k++) p.vwall[k] = (d1[k] - d0[k]) / T;
+    if (w.spin != 0.0) {
+      // the surface's material velocity about its normal or axis at the contact point
+      const double q[3] = {y[0] + radius * p.n[0], y[1] + radius * p.n[1], y[2] + radius * p.n[2]};
+      double wq[3];
+      cross3(w.n, q, wq);
+      axpy3(w.spin, wq, p.vwall);
+    }
+    p.mu = mu;
+    p.rough = et != 1.0;
+    np++;
+  }
+  return np;
+}
+
+bool Wall::capturable(int which) const
+{
+  return which >= 0 && which < static_cast<int>(surfaces.size()) &&
+      surfaces[which].kind == WallSurface::PLANE && motion.kind != WallMotion::OSCILLATE;
+}
+
+void Wall::contact_impulse(int which, const double *J)
+{
+  if (which < 0 || which >= static_cast<int>(surfaces.size())) return;
+  if (impulse_step.size() != 3 * surfaces.size()) init_tallies();
+  for (int k = 0; k < 3; k++) {
+    impulse_step[3 * which + k] += J[k];
+    impulse_total[3 * which + k] += J[k];
+  }
 }
 
 double Wall::penetration(int i, const double *x, double radius, double t)

@@ -94,6 +94,16 @@ class Wall : public EventSource {
   bool may_reach(const double *c, double radius, double margin) const override;
   double clear_until() const override { return clear_; }
   bool rough() const override { return et != 1.0; }
+  int contact_points(int i, double t, double T, const double *x, double radius, double tol,
+                     SourcePoint *out, int maxout) override;
+  bool capturable(int which) const override;
+  void contact_impulse(int which, const double *J) override;
+  double accel_bound() const override
+  {
+    return motion.kind == WallMotion::OSCILLATE
+        ? std::fabs(motion.amplitude) * motion.omega * motion.omega
+        : 0.0;
+  }
 
  private:
   double t0_ = 0.0, T_ = 0.0, g_[3] = {0.0, 0.0, 0.0};

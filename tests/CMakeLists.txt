@@ -14,7 +14,7 @@ gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 add_executable(test_styles lammps/main.cpp lammps/test_pair_hardsphere.cpp
   lammps/test_fix_nve_hardsphere.cpp lammps/test_fix_wall_hardsphere.cpp
   lammps/test_compute_psi6_atom.cpp lammps/test_fix_msd_origins.cpp lammps/test_fix_strings.cpp
-  lammps/test_fix_gravity_tree.cpp lammps/test_parallel_domain.cpp)
+  lammps/test_fix_gravity_tree.cpp lammps/test_parallel_domain.cpp lammps/test_contacts.cpp)
 target_include_directories(test_styles PRIVATE ${LAMMPS_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/lammps)
 target_compile_definitions(test_styles PRIVATE ${LAMMPS_DEFS} OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX
   HARDSPHERE_PLUGIN="$<TARGET_FILE:hardsphereplugin>"

@@ -40,4 +40,23 @@ inline double max_abs_diff(const std::vector<double> &a, const std::vector<doubl
   return m;
 }
 
+// Brute-force smallest pair gap relative to the contact distance R_i + R_j (on every rank).
+inline double smallest_pair_gap(LAMMPS_NS::LAMMPS *lmp)
+{
+  auto s = global_state(lmp);
+  const int n = static_cast<int>(lmp->atom->natoms);
+  std::vector<double> r(n, 0.0), rall(n, 0.0);
+  for (int i = 0; i < lmp->atom->nlocal; i++) r[lmp->atom->tag[i] - 1] = lmp->atom->radius[i];
+  MPI_Allreduce(r.data(), rall.data(), n, MPI_DOUBLE, MPI_SUM, lmp->world);
+  double worst = 1e300;
+  for (int i = 0; i < n; i++)
+    for (int j = i + 1; j < n; j++) {
+      double d2 = 0.0;
+      for (int k = 0; k < 3; k++) d2 += std::pow(s[9 * i + k] - s[9 * j + k], 2);
+      const double c = rall[i] + rall[j];
+      worst = std::min(worst, (std::sqrt(d2) - c) / c);
+    }
+  return worst;
+}
+
 #endif

@@ -54,24 +54,7 @@ class WallTest : public LAMMPSFixture {
     grid_gas(0.6, 5.4, 0.6, 3.0, 1.2, 1.0);
     commands({"pair_style hardsphere", "pair_coeff 1 1 0.8 0.5"});
   }
-  // brute-force smallest pair gap relative to the contact distance
-  double min_pair_gap()
-  {
-    auto s = global_state(lmp);
-    const int n = static_cast<int>(lmp->atom->natoms);
-    std::vector<double> r(n, 0.0), rall(n, 0.0);
-    for (int i = 0; i < lmp->atom->nlocal; i++) r[lmp->atom->tag[i] - 1] = lmp->atom->radius[i];
-    MPI_Allreduce(r.data(), rall.data(), n, MPI_DOUBLE, MPI_SUM, lmp->world);
-    double worst = 1e300;
-    for (int i = 0; i < n; i++)
-      for (int j = i + 1; j < n; j++) {
-        double d2 = 0.0;
-        for (int k = 0; k < 3; k++) d2 += std::pow(s[9 * i + k] - s[9 * j + k], 2);
-        const double c = rall[i] + rall[j];
-        worst = std::min(worst, (std::sqrt(d2) - c) / c);
-      }
-    return worst;
-  }
+  double min_pair_gap() { return smallest_pair_gap(lmp); }
 };
 
 }    // namespace

@@ -1,0 +1,192 @@
+// Enduring contacts (fix nve/hardsphere contact yes): held by the contact-dynamics solve, tested
+// against statics and closed forms.
+
+#include "hs_state.h"
+#include "hs_testing.h"
+
+#include "atom.h"
+#include "fix.h"
+#include "modify.h"
+#include "update.h"
+
+#include <cmath>
+
+namespace {
+
+class ContactTest : public LAMMPSFixture {
+ protected:
+  double fixvec(const std::string &id, int k)
+  {
+    return lmp->modify->get_fix_by_id(id)->compute_vector(k - 1);
+  }
+  // the solve's contact list (fix nve/hardsphere's local array, listed by rank 0), on every rank
+  std::vector<std::vector<double>> contacts(const std::string &id = "hs")
+  {
+    auto *fix = lmp->modify->get_fix_by_id(id);
+    int rows = fix->size_local_rows, cols = fix->size_local_cols;
+    MPI_Bcast(&rows, 1, MPI_INT, 0, lmp->world);
+    std::vector<double> flat(static_cast<size_t>(rows) * cols, 0.0);
+    int me;
+    MPI_Comm_rank(lmp->world, &me);
+    if (me == 0)
+      for (int r = 0; r < rows; r++)
+        for (int c = 0; c < cols; c++) flat[r * cols + c] = fix->array_local[r][c];
+    MPI_Bcast(flat.data(), rows * cols, MPI_DOUBLE, 0, lmp->world);
+    std::vector<std::vector<double>> out(rows);
+    for (int r = 0; r < rows; r++) out[r].assign(flat.begin() + r * cols, flat.begin() + (r + 1) * cols);
+    return out;
+  }
+  // normal force of the contact between atoms a and b (b = 0: with wall number w)
+  double contact_force(int a, int b, int w = 0)
+  {
+    for (const auto &r : contacts())
+      if (static_cast<int>(r[0]) == a && static_cast<int>(r[1]) == b && static_cast<int>(r[2]) == w)
+        return r[3];
+    return -1.0;
+  }
+  double min_pair_gap() { return smallest_pair_gap(lmp); }
+  void unit_spheres()
+  {
+    commands({"set type 1 diameter 1.0", "set type 1 mass 1.0", "pair_style hardsphere"});
+  }
+};
+
+// A sphere at rest in a frictionless wedge: on two touching spheres on a floor between two side
+// walls at x = -+2R. Statics: each upper contact carries W / sqrt(3), each side wall
+// W / (2 sqrt(3)), the contact between the lower spheres nothing, the floor W + W / 2 under
+// each lower sphere. The wedge holds still without a single collision.
+TEST_F(ContactTest, WedgeHoldsWithItsStaticForces)
+{
+  const double s3 = std::sqrt(3.0), ztop = 0.5 + 0.5 * s3;
+  commands({"units lj", "atom_style sphere", "atom_modify map array", "boundary f p f",
+            "region b block -1 1 -2 2 0 5", "create_box 1 b",
+            "create_atoms 1 single -0.5 0 0.5 units box",
+            "create_atoms 1 single 0.5 0 0.5 units box",
+            fmt::format("create_atoms 1 single 0 0 {:.17g} units box", ztop)});
+  unit_spheres();
+  commands({"pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+            "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1",
+            "fix left all wall/hardsphere 0.5 1.0 plane -1 0 0 1 0 0",
+            "fix right all wall/hardsphere 0.5 1.0 plane 1 0 0 -1 0 0", "timestep 0.01",
+            "run 1000"});
+  const double W = 1.0, tol = 1e-6;
+  EXPECT_NEAR(contact_force(1, 3), W / s3, tol);
+  EXPECT_NEAR(contact_force(2, 3), W / s3, tol);
+  EXPECT_NEAR(contact_force(1, 2), 0.0, tol);
+  EXPECT_NEAR(contact_force(1, 0, 1), 1.5 * W, tol);    // the floor is the first wall
+  EXPECT_NEAR(contact_force(2, 0, 1), 1.5 * W, tol);
+  EXPECT_NEAR(contact_force(1, 0, 2), W / (2 * s3), tol);
+  EXPECT_NEAR(contact_force(2, 0, 3), W / (2 * s3), tol);
+  // the walls' own force output has them too
+  EXPECT_NEAR(fixvec("floor", 5), -3.0 * W, 3 * tol);
+  EXPECT_NEAR(fixvec("left", 3), -W / (2 * s3), tol);
+  EXPECT_NEAR(fixvec("right", 3), W / (2 * s3), tol);
+  EXPECT_EQ(fixvec("hs", 14), 7.0);    // enduring contacts
+  EXPECT_EQ(fixvec("hs", 15), 1.0);    // in one group
+  command("run 100000");
+  auto s = global_state(lmp);
+  const double x0[3][3] = {{-0.5, 0, 0.5}, {0.5, 0, 0.5}, {0, 0, ztop}};
+  for (int k = 0; k < 3; k++)
+    for (int d = 0; d < 3; d++) EXPECT_NEAR(s[9 * k + d], x0[k][d], 1e-9) << k << " " << d;
+  EXPECT_EQ(fixvec("hs", 2), 0.0);    // no collision
+  EXPECT_EQ(fixvec("hs", 4), 0.0);    // no wall contact event
+  EXPECT_EQ(fixvec("floor", 2), 0.0);
+  EXPECT_LT(lmp->atom->natoms > 0 ? value("ke") : 1.0, 1e-20);
+}
+
+// A sphere placed exactly on a floor, and a column of 10 on it, under gravity with no guard
+// (tc 0): the floor carries the weight, nothing sinks, no event happens.
+TEST_F(ContactTest, FloorAndColumnCarryTheirWeight)
+{
+  for (int n : {1, 10}) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
+              "create_box 1 b"});
+    for (int k = 0; k < n; k++)
+      command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
+    unit_spheres();
+    commands({"pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+              "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01",
+              "run 5000"});
+    EXPECT_NEAR(-fixvec("floor", 5), n, 1e-9 * n) << n;
+    auto s = global_state(lmp);
+    for (int k = 0; k < n; k++) {
+      EXPECT_NEAR(s[9 * k + 2], 0.5 + k, 1e-9) << n << " " << k;
+      EXPECT_LT(std::fabs(s[9 * k + 5]), 1e-9) << n << " " << k;
+    }
+    for (int k = 1; k < n; k++) EXPECT_NEAR(contact_force(k, k + 1), n - k, 1e-9 * n) << k;
+    EXPECT_EQ(fixvec("hs", 2), 0.0) << n;
+    EXPECT_EQ(fixvec("floor", 2), 0.0) << n;
+    EXPECT_EQ(fixvec("hs", 8) + fixvec("hs", 9) + fixvec("hs", 10), 0.0) << n;    // no guard
+  }
+}
+
+// A sphere on a rough plane tilted by theta (wall e_t = 0, friction mu): while
+// tan(theta) <= (7/2) mu it rolls without slipping, v = (5/7) g sin(theta) t, omega = v / R;
+// above that it slides, v = g (sin(theta) - mu cos(theta)) t, and spins up at
+// (5/2) mu g cos(theta) / R. A row of three touching spheres rolls the same way.
+TEST_F(ContactTest, InclineRollsOrSlides)
+{
+  const double th = 0.3, R = 0.5, g = 1.0, dt = 0.01;
+  const int steps = 300;
+  const double t = steps * dt;
+  const double n[3] = {std::sin(th), 0.0, std::cos(th)}, dn[3] = {std::cos(th), 0.0, -std::sin(th)};
+  for (double mu : {0.2, 0.05})
+    for (int row : {1, 3}) {
+      destroy();
+      create();
+      commands({"units lj", "atom_style sphere", "boundary f f f",
+                "region b block -5 20 -3 3 -15 5", "create_box 1 b"});
+      for (int k = 0; k < row; k++)
+        command(fmt::format("create_atoms 1 single {:.17g} 0 {:.17g} units box",
+                            R * n[0] + 2 * R * k * dn[0], R * n[2] + 2 * R * k * dn[2]));
+      unit_spheres();
+      commands({"pair_coeff 1 1 0.5 1.0",
+                "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+                fmt::format("fix slope all wall/hardsphere 0.5 0.0 plane 0 0 0 {:.17g} 0 {:.17g} "
+                            "mu {}",
+                            n[0], n[2], mu),
+                fmt::format("timestep {}", dt), fmt::format("run {}", steps)});
+      const bool rolls = std::tan(th) <= 3.5 * mu;
+      EXPECT_EQ(rolls, mu == 0.2);
+      const double a = rolls ? 5.0 / 7.0 * g * std::sin(th) : g * (std::sin(th) - mu * std::cos(th));
+      const double wdot = rolls ? a / R : 2.5 * mu * g * std::cos(th) / R;
+      auto s = global_state(lmp);
+      for (int k = 0; k < row; k++) {
+        const double *v = &s[9 * k + 3], *w = &s[9 * k + 6];
+        EXPECT_NEAR(v[0] * dn[0] + v[2] * dn[2], a * t, 1e-9) << mu << " " << row << " " << k;
+        EXPECT_NEAR(v[0] * n[0] + v[2] * n[2], 0.0, 1e-9) << mu << " " << row;
+        EXPECT_NEAR(w[1], wdot * t, 1e-9) << mu << " " << row << " " << k;
+        // on the plane (positions follow the velocities to first order in the step)
+        EXPECT_NEAR(s[9 * k] * n[0] + s[9 * k + 2] * n[2], R, 1e-9) << mu << " " << row;
+      }
+      EXPECT_EQ(fixvec("hs", 2), 0.0);
+      EXPECT_EQ(fixvec("slope", 2), 0.0);
+    }
+}
+
+// Bad input is named with its allowed range; contacts need replicated mode.
+TEST_F(ContactTest, BadInput)
+{
+  commands({"units lj", "atom_style sphere", "region b block 0 4 0 4 0 4", "create_box 1 b",
+            "create_atoms 1 single 1 1 1 units box"});
+  unit_spheres();
+  command("pair_coeff 1 1 0.5 1.0");
+  EXPECT_LMP_ERROR("contact_gap = -1 must be >= 0 and <= 0.1",
+                   command("fix hs all nve/hardsphere contact yes contact_gap -1"));
+  EXPECT_LMP_ERROR("contact_tol = 0 must be >= 1e-15",
+                   command("fix hs all nve/hardsphere contact yes contact_tol 0"));
+  EXPECT_LMP_ERROR("contact_iter = 0 must be >= 1",
+                   command("fix hs all nve/hardsphere contact yes contact_iter 0"));
+  EXPECT_LMP_ERROR("contact_speed = -2 must be >= 0",
+                   command("fix hs all nve/hardsphere contact yes contact_speed -2"));
+  EXPECT_LMP_ERROR("capture = 0 must be >= 1",
+                   command("fix hs all nve/hardsphere contact yes capture 0"));
+  EXPECT_LMP_ERROR("Expected boolean parameter instead of 'maybe'",
+                   command("fix hs all nve/hardsphere contact maybe"));
+  EXPECT_LMP_ERROR("contact yes works with parallel replicated only",
+                   command("fix hs all nve/hardsphere contact yes parallel domain"));
+}
+
+}    // namespace
