@@ -94,7 +94,7 @@ static bool read_only_fix(const char *style)
 
 FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), drift_mode(BALLISTIC), overlap_mode(OVERLAP_ERROR), vmin(0.0), tc(0.0),
-    maxevents(1000), shell(0.5), contacts(false), contact_gap(1e-6), contact_speed(0.0),
+    maxevents(1000), shell(0.5), contacts(false), contact_gap(1e-3), contact_speed(0.0),
     contact_tol(1e-10), contact_iter(1000), capture(2), captures_total(0.0), contact_warned(false),
     contact_local(nullptr), contact_local_max(0), parallel_mode(REPLICATED), maxrounds(100),
     ghost_depth(4.0), dtv(0.0), dtf(0.0), spin(false), nwarn(0), lastcoll(nullptr), pair(nullptr),
@@ -1400,7 +1400,8 @@ void FixNVEHardsphere::check_overlaps(bool mid_run)
   msg += " Move the atoms or the walls, or use 'overlap warn' or 'overlap ignore'";
   report(msg, !pen.empty());
 
-  auto ov = engine->find_overlaps(1e-10, 5);
+  // (held contacts: within the 1e-9 diameters that the solve keeps overlaps to)
+  auto ov = engine->find_overlaps(contacts ? 1e-9 : 1e-10, 5);
   msg = fmt::format("Fix nve/hardsphere found overlapping spheres at step {}:", update->ntimestep);
   for (const auto &o : ov)
     msg += fmt::format(" atoms {} ({:.6g} {:.6g} {:.6g}) and {} ({:.6g} {:.6g} {:.6g}) overlap by "
@@ -1776,16 +1777,51 @@ void FixNVEHardsphere::write_restart(FILE *fp)
   // the continued run starts its predictions afresh at this step: so does this one
   engine->invalidate();
   epoch_reset = true;
+  // a version mark (negative: the totals, which files without it start with, are counts), the
+  // totals, the captures, and the enduring contacts of the last step with their impulses (the
+  // warm start of the continued run's solve)
   if (comm->me == 0) {
-    int size = NTOTALS * sizeof(double);
+    std::vector<double> buf = {-2.0};
+    buf.insert(buf.end(), totals, totals + NTOTALS);
+    buf.push_back(captures_total);
+    const auto &rec = engine->contact_records();
+    buf.push_back(static_cast<double>(rec.size()));
+    for (const auto &r : rec) {
+      buf.push_back(static_cast<double>(r.a));
+      buf.push_back(static_cast<double>(r.b));
+      buf.push_back(static_cast<double>(r.which));
+      // (the key, a packed image, in two halves: exact in doubles)
+      buf.push_back(static_cast<double>(static_cast<uint64_t>(r.key) >> 32));
+      buf.push_back(static_cast<double>(static_cast<uint64_t>(r.key) & 0xffffffffULL));
+      for (double p : r.P) buf.push_back(p);
+    }
+    int size = static_cast<int>(buf.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(totals, sizeof(double), NTOTALS, fp);
+    fwrite(buf.data(), sizeof(double), buf.size(), fp);
   }
 }
 
 void FixNVEHardsphere::restart(char *buf)
 {
-  memcpy(totals, buf, NTOTALS * sizeof(double));
+  auto *d = reinterpret_cast<double *>(buf);
+  if (d[0] >= 0.0) {    // a file of an earlier version: the totals only
+    memcpy(totals, buf, NTOTALS * sizeof(double));
+    return;
+  }
+  memcpy(totals, d + 1, NTOTALS * sizeof(double));
+  captures_total = d[1 + NTOTALS];
+  const auto nrec = static_cast<size_t>(d[2 + NTOTALS]);
+  std::vector<HardSphere::EventEngine::ContactRecord> rec(nrec);
+  const double *q = d + 3 + NTOTALS;
+  for (size_t k = 0; k < nrec; k++, q += 8) {
+    rec[k].a = static_cast<int64_t>(q[0]);
+    rec[k].b = static_cast<int64_t>(q[1]);
+    rec[k].which = static_cast<int>(q[2]);
+    rec[k].key =
+        static_cast<int64_t>(static_cast<uint64_t>(q[3]) << 32 | static_cast<uint64_t>(q[4]));
+    for (int c = 0; c < 3; c++) rec[k].P[c] = q[5 + c];
+  }
+  engine->set_contact_memory(rec);
 }
 
 void FixNVEHardsphere::grow_arrays(int nmax)

@@ -48,6 +48,29 @@ void apply_contact_impulse(std::vector<ContactBody> &bodies, const ContactPoint 
   }
 }
 
+// Coulomb's cone: a tangential impulse pt capped at length cap.
+static void cap_tangential(double *pt, double cap)
+{
+  const double len = std::sqrt(dot3(pt, pt));
+  if (len > cap) {
+    const double sc = len > 0.0 ? cap / len : 0.0;
+    for (int d = 0; d < 3; d++) pt[d] *= sc;
+  }
+}
+
+// Contact c's impulse becomes pn n + pt; the change is applied to the bodies.
+static void set_impulse(std::vector<ContactBody> &bodies, ContactPoint &c, double pn,
+                        const double *pt)
+{
+  double dP[3];
+  for (int d = 0; d < 3; d++) {
+    const double v = pn * c.n[d] + pt[d];
+    dP[d] = v - c.P[d];
+    c.P[d] = v;
+  }
+  apply_contact_impulse(bodies, c, dP);
+}
+
 // One Gauss-Seidel update of contact c towards the proximal problem about the impulse P0
 // (weight rho times the contact's own inverse mass: rho = 0 is plain PGS); returns the largest
 // change of its velocity.
@@ -79,22 +102,143 @@ static double update(std::vector<ContactBody> &bodies, ContactPoint &c, const do
       const double p0 = P0[d] - pn0 * c.n[d];
       pt[d] = pt_old[d] - (ut[d] + rho * kt * (pt_old[d] - p0)) / (kt * (1.0 + rho));
     }
-    const double cap = c.mu * pn, len = std::sqrt(dot3(pt, pt));
-    if (len > cap) {
-      const double s = len > 0.0 ? cap / len : 0.0;
-      for (double &p : pt) p *= s;
-    }
+    cap_tangential(pt, c.mu * pn);
     double dpt[3] = {pt[0] - pt_old[0], pt[1] - pt_old[1], pt[2] - pt_old[2]};
     change = std::max(change, std::sqrt(dot3(dpt, dpt)) * kt);
   }
-  double dP[3];
-  for (int d = 0; d < 3; d++) {
-    const double p = pn * c.n[d] + pt[d];
-    dP[d] = p - c.P[d];
-    c.P[d] = p;
-  }
-  apply_contact_impulse(bodies, c, dP);
+  set_impulse(bodies, c, pn, pt);
   return change;
+}
+
+// A subspace step (as in PGS-SM, Morales, Nocedal & Smelyanskiy 2008): the contacts' active
+// parts taken from the current impulses (a normal part where P_n > 0, a tangential part where
+// the contact sticks), their velocity targets solved as a linear system by conjugate
+// gradients (the operator W restricted to them is symmetric and positive semidefinite; every
+// product applies impulses to bodies at rest and reads the contact velocities), and the
+// result projected back onto the cones. Returns the CG iterations spent.
+static constexpr int SUBSPACE_EVERY = 8;
+static constexpr int SUBSPACE_MAX_CG = 100;
+
+// The natural residual of the contact laws (velocity units): how far one exact update of each
+// contact would move it, the largest over the contacts.
+static double natural_residual(const std::vector<ContactBody> &bodies,
+                               const std::vector<ContactPoint> &contacts,
+                               const std::vector<int> &order, double T)
+{
+  double worst = 0.0;
+  for (int k : order) {
+    const ContactPoint &c = contacts[k];
+    const double kn = (c.a >= 0 ? bodies[c.a].invm : 0.0) + (c.b >= 0 ? bodies[c.b].invm : 0.0);
+    if (!(kn > 0.0)) continue;
+    double u[3];
+    contact_velocity(bodies, c, u);
+    const double un = dot3(u, c.n), pn = dot3(c.P, c.n);
+    const double pn1 = std::max(0.0, pn - (un + c.gap / T) / kn);
+    worst = std::max(worst, std::fabs(pn1 - pn) * kn);
+    if (!c.rough) continue;
+    const double kt = kn + (c.a >= 0 ? c.ra * c.ra * bodies[c.a].invI : 0.0) +
+        (c.b >= 0 ? c.rb * c.rb * bodies[c.b].invI : 0.0);
+    double pt[3], q[3];
+    for (int d = 0; d < 3; d++) {
+      pt[d] = c.P[d] - pn * c.n[d];
+      q[d] = pt[d] - (u[d] - un * c.n[d]) / kt;
+    }
+    cap_tangential(q, c.mu * pn1);
+    double dq[3] = {q[0] - pt[0], q[1] - pt[1], q[2] - pt[2]};
+    worst = std::max(worst, std::sqrt(dot3(dq, dq)) * kt);
+  }
+  return worst;
+}
+
+static int subspace_step(std::vector<ContactBody> &bodies, std::vector<ContactPoint> &contacts,
+                         const std::vector<int> &order, double T, double tol)
+{
+  const int m = static_cast<int>(order.size());
+  std::vector<char> nact(m), tact(m);
+  for (int q = 0; q < m; q++) {
+    const ContactPoint &c = contacts[order[q]];
+    const double pn = dot3(c.P, c.n);
+    nact[q] = pn > 0.0;
+    double pt[3];
+    for (int d = 0; d < 3; d++) pt[d] = c.P[d] - pn * c.n[d];
+    tact[q] = c.rough && pn > 0.0 && std::sqrt(dot3(pt, pt)) < c.mu * pn * (1.0 - 1e-12);
+  }
+  auto project = [&](int q, const double *y, double *out) {
+    const double *n = contacts[order[q]].n;
+    const double yn = dot3(y, n);
+    for (int d = 0; d < 3; d++)
+      out[d] = (nact[q] ? yn * n[d] : 0.0) + (tact[q] ? y[d] - yn * n[d] : 0.0);
+  };
+  std::vector<double> x(3 * m, 0.0), r(3 * m), p(3 * m), Ap(3 * m);
+  double rs = 0.0;
+  for (int q = 0; q < m; q++) {
+    const ContactPoint &c = contacts[order[q]];
+    double u[3], y[3];
+    contact_velocity(bodies, c, u);
+    for (int d = 0; d < 3; d++) y[d] = -c.gap / T * c.n[d] - u[d];
+    project(q, y, &r[3 * q]);
+    rs += dot3(&r[3 * q], &r[3 * q]);
+  }
+  p = r;
+  // bodies at rest for the products
+  std::vector<ContactBody> zero(bodies.size());
+  for (size_t b = 0; b < bodies.size(); b++) {
+    zero[b] = bodies[b];
+    for (int d = 0; d < 3; d++) zero[b].v[d] = zero[b].w[d] = 0.0;
+  }
+  int it = 0;
+  const double stop = tol * tol;
+  std::vector<ContactBody> dz = zero;
+  while (it < SUBSPACE_MAX_CG && rs > stop) {
+    for (size_t b = 0; b < dz.size(); b++)
+      for (int d = 0; d < 3; d++) dz[b].v[d] = dz[b].w[d] = 0.0;
+    for (int q = 0; q < m; q++) apply_contact_impulse(dz, contacts[order[q]], &p[3 * q]);
+    double pAp = 0.0;
+    for (int q = 0; q < m; q++) {
+      double u[3];
+      ContactPoint c = contacts[order[q]];
+      contact_velocity(dz, c, u);
+      if (c.b < 0)    // (a wall's own velocity is not the impulses')
+        for (int d = 0; d < 3; d++) u[d] -= c.vb[d];
+      project(q, u, &Ap[3 * q]);
+      pAp += dot3(&p[3 * q], &Ap[3 * q]);
+    }
+    if (!(pAp > 0.0)) break;
+    const double alpha = rs / pAp;
+    double rs1 = 0.0;
+    for (int k = 0; k < 3 * m; k++) {
+      x[k] += alpha * p[k];
+      r[k] -= alpha * Ap[k];
+      rs1 += r[k] * r[k];
+    }
+    const double beta = rs1 / rs;
+    for (int k = 0; k < 3 * m; k++) p[k] = r[k] + beta * p[k];
+    rs = rs1;
+    it++;
+  }
+  // the new impulses, back on the cones, applied; kept only where they bring the contacts
+  // closer to their laws (a step on an inconsistent set, such as a closed loop asked to open,
+  // is dropped)
+  const double before = natural_residual(bodies, contacts, order, T);
+  const std::vector<ContactBody> saved = bodies;
+  std::vector<double> Psaved(3 * m);
+  for (int q = 0; q < m; q++) copy3(contacts[order[q]].P, &Psaved[3 * q]);
+  for (int q = 0; q < m; q++) {
+    ContactPoint &c = contacts[order[q]];
+    double P[3];
+    for (int d = 0; d < 3; d++) P[d] = c.P[d] + x[3 * q + d];
+    const double pn = std::max(0.0, dot3(P, c.n));
+    double pt[3];
+    for (int d = 0; d < 3; d++) pt[d] = c.rough ? P[d] - dot3(P, c.n) * c.n[d] : 0.0;
+    cap_tangential(pt, c.mu * pn);
+    set_impulse(bodies, c, pn, pt);
+  }
+  if (!(natural_residual(bodies, contacts, order, T) < before)) {
+    bodies = saved;
+    for (int q = 0; q < m; q++) copy3(&Psaved[3 * q], contacts[order[q]].P);
+    return -it;
+  }
+  return it;
 }
 
 ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
@@ -110,13 +254,9 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
     const double pn = std::max(0.0, dot3(c.P, c.n));
     double pt[3];
     for (int d = 0; d < 3; d++) pt[d] = c.rough ? c.P[d] - dot3(c.P, c.n) * c.n[d] : 0.0;
-    const double len = std::sqrt(dot3(pt, pt)), cap = c.mu * pn;
-    if (len > cap) {
-      const double s = len > 0.0 ? cap / len : 0.0;
-      for (double &p : pt) p *= s;
-    }
-    for (int d = 0; d < 3; d++) c.P[d] = pn * c.n[d] + pt[d];
-    apply_contact_impulse(bodies, c, c.P);
+    cap_tangential(pt, c.mu * pn);
+    c.P[0] = c.P[1] = c.P[2] = 0.0;    // (not yet applied)
+    set_impulse(bodies, c, pn, pt);
   }
   const int m = static_cast<int>(order.size());
   r.converged = false;
@@ -130,7 +270,7 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
     for (int q = 0; q < m; q++) copy3(contacts[order[q]].P, &P0[3 * q]);
   };
   anchor();
-  int inner = 0;
+  int inner = 0, every = SUBSPACE_EVERY;
   for (int it = 0; it < maxiter; it++) {
     double change = 0.0;
     if (it % 2 == 0)
@@ -142,7 +282,17 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
     r.iterations = it + 1;
     r.residual = change;
     inner++;
-    if (change > tol) continue;
+    if (change > tol) {
+      // plain PGS that has not converged in a few sweeps: a conjugate-gradient step on the
+      // contacts' active parts (Gauss-Seidel needs about n^2 sweeps to carry a load through
+      // n layers, CG about n iterations)
+      if (rho_ == 0.0 && inner % every == 0) {
+        const int k = subspace_step(bodies, contacts, order, T, tol);
+        r.iterations += std::abs(k);
+        if (k < 0) every *= 2;    // (a step that did not help: the next one later)
+      }
+      continue;
+    }
     // the proximal problem is solved: so is the contact problem when its impulses stayed
     double moved = 0.0;
     for (int q = 0; q < m; q++) {

@@ -64,7 +64,7 @@ void contact_velocity(const std::vector<ContactBody> &bodies, const ContactPoint
 ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
                                   std::vector<ContactPoint> &contacts,
                                   const std::vector<int> &order, double T, double tol, int maxiter,
-                                  double rho = 0.1);
+                                  double rho = 0.0);
 
 // Apply impulse P to the bodies of contact c (P on b, -P on a), changing their velocities.
 void apply_contact_impulse(std::vector<ContactBody> &bodies, const ContactPoint &c,

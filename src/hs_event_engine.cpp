@@ -723,6 +723,9 @@ void EventEngine::collide(int i, StepStats &st)
       if (tally) st.tc_hits++;
     }
   }
+  if (any_excl_ && !local_ && (has_excl(a) || has_excl(b)) &&
+      group_impact(a, b, img, -1, 0, t, en, st))
+    return;
   const bool spin = params_.spin && et != 1.0;
   if (spin)    // the spins only when they take part
     for (int d = 0; d < 3; d++) {
@@ -846,6 +849,8 @@ void EventEngine::collide_source(int i, int s, StepStats &st)
     update_key(i);
     return;
   }
+  if (any_excl_ && !local_ && has_excl(i) && group_impact(i, -1, 0, s, swhich_[k], t, -1.0, st))
+    return;
   advance(i, t);
   const bool tally = !local_ || owned[i];
   SourceContact c;
@@ -1300,19 +1305,22 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   }
   tend_ = tend;
   if (params_.contacts && !local_) {
-    for (int i = 0; i < n && any_excl_; i++) excl_[i].clear();
-    any_excl_ = false;
-    hits_.clear();
-    // the kicked spheres continue from what was handed out (the solve's kick off): re-anchored
-    // there and predicted again
+    // the contacts held end with the step: their spheres' predictions are made again (those
+    // that left them out said 'never' where only they could have come); the kicked spheres
+    // continue from what was handed out (the solve's kick off), re-anchored there
     std::vector<int> moved;
-    for (int i = 0; i < static_cast<int>(kicked_.size()) && i < n; i++)
-      if (kicked_[i]) {
+    for (int i = 0; i < n; i++) {
+      const bool kicked = i < static_cast<int>(kicked_.size()) && kicked_[i];
+      if (kicked) {
         advance(i, tend);
         for (int d = 0; d < 3; d++) sp_[i].v[d] = vout_[3 * i + d];
         count_[i]++;
-        moved.push_back(i);
       }
+      if (kicked || has_excl(i)) moved.push_back(i);
+    }
+    for (int i = 0; i < n && any_excl_; i++) excl_[i].clear();
+    any_excl_ = false;
+    hits_.clear();
     for (int i : moved) predict_shell(i, tend);
     for (int i : moved) {
       for (int s = 0; s < ns_; s++) predict_source(i, s, tend);
@@ -1457,6 +1465,20 @@ void EventEngine::capture_source(int i, int s, int which, double t, StepStats &s
   memo_[{tag[i], -1 - s, which}].captured = true;
 }
 
+// A pair contact's impulse P (on b, -P on a) over a distance dist in the virial:
+// r_ab (x) J_a with r_ab = -n dist and J_a = -P.
+static void add_contact_virial(const ContactPoint &c, double dist, StepStats &st)
+{
+  double dx[3];
+  for (int d = 0; d < 3; d++) dx[d] = c.n[d] * dist;
+  st.virial[0] += dx[0] * c.P[0];
+  st.virial[1] += dx[1] * c.P[1];
+  st.virial[2] += dx[2] * c.P[2];
+  st.virial[3] += dx[0] * c.P[1];
+  st.virial[4] += dx[0] * c.P[2];
+  st.virial[5] += dx[1] * c.P[2];
+}
+
 // The gap the solve works with: an open gap may close within the step; an overlap within
 // round-off (OVERLAP_SLOP of the radius r) is only kept from deepening, a deeper one is pushed
 // out in one step. (Pushing out round-off overlaps would load closed loops of contacts, such as
@@ -1469,11 +1491,247 @@ static double solve_gap(double gap, double r)
   return gap < -slop ? gap + slop : 0.0;
 }
 
+// An event of sphere a with sphere b (image img) or with source s (sub-surface which), one of
+// them held in a group by the solve: the impact is resolved at once over the group near it
+// (Moreau's impact law: the event's contact rebounds with e_n, the group's contacts are kept
+// from closing before the step's end, walls under gravity included) instead of as a sequence
+// of binary collisions, which at zero gaps would not end. The spheres up to IMPACT_DEPTH
+// contacts from the event move, those one contact further are held fixed. en < 0: the
+// source's own. Returns false where the source cannot take part (the event is then a
+// collision).
+bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, double t, double en,
+                               StepStats &st)
+{
+  const double h = tend_step_ - t;
+  if (!(h > 0.0)) return false;
+  const double wtol = std::max(1e-3, params_.contact_gap);    // finds walls' held contacts
+  // the incoming wall contact first (a source that cannot give one leaves the event alone)
+  SourcePoint in;
+  if (b < 0) {
+    SourcePoint pts[8];
+    double xa[3], va[3];
+    state_at(a, t, xa, va);
+    const int np =
+        sources_[s]->contact_points(a, epoch_ + t, h, xa, radius[a], wtol * radius[a], pts, 8);
+    bool found = false;
+    for (int k = 0; k < np; k++)
+      if (pts[k].which == which) {
+        in = pts[k];
+        found = true;
+      }
+    if (!found) return false;
+    if (en < 0.0) en = in.en;
+  }
+  // the spheres near the event, by the contacts held
+  if (depth_.size() < static_cast<size_t>(n)) depth_.assign(n, -1);
+  std::vector<int> set;
+  auto visit = [&](int i, int d) {
+    if (depth_[i] >= 0) return;
+    depth_[i] = d;
+    set.push_back(i);
+  };
+  visit(a, 0);
+  if (b >= 0) visit(b, 0);
+  // (every sphere touching a moving one within wtol of its radius, held or not)
+  struct Touch {
+    int i, j;
+    int64_t img;
+  };
+  std::vector<Touch> touching;
+  for (size_t q = 0; q < set.size(); q++) {
+    const int i = set[q];
+    double xi[3], vi[3];
+    state_at(i, t, xi, vi);
+    for (const Neighbour &e : nb_[i]) {
+      const int j = e.j;
+      if (b >= 0 && ((i == a && j == b && e.img == img) || (i == b && j == a))) continue;
+      if (depth_[j] >= 0 && !first(i, j)) continue;                // once per pair
+      if (depth_[j] < 0 && depth_[i] >= IMPACT_DEPTH) continue;    // the region ends here
+      double xj[3], vj[3], off[3];
+      state_at(j, t, xj, vj);
+      offset(e.img, off);
+      double dx[3];
+      for (int d = 0; d < 3; d++) dx[d] = xj[d] + off[d] - xi[d];
+      const double gap = std::sqrt(dot3(dx, dx)) - radius[i] - radius[j];
+      if (gap > wtol * std::min(radius[i], radius[j])) continue;
+      visit(j, depth_[i] + 1);
+      touching.push_back({i, j, e.img});
+    }
+  }
+  const int nb = static_cast<int>(set.size());
+  std::vector<double> xs(3 * static_cast<size_t>(nb));
+  std::vector<ContactBody> bodies(nb);
+  double vscale = std::max(gabs_ * T_, 1e-300);
+  for (int q = 0; q < nb; q++) {
+    const int i = set[q];
+    ContactBody &B = bodies[q];
+    state_at(i, t, &xs[3 * q], B.v);
+    copy3(&w[3 * i], B.w);
+    B.invm = 1.0 / mass[i];
+    B.invI = params_.spin ? 1.0 / (0.4 * mass[i] * radius[i] * radius[i]) : 0.0;
+    vscale = std::max(vscale, std::sqrt(dot3(B.v, B.v)));
+  }
+  auto body = [&](int i) {
+    for (int q = 0; q < nb; q++)
+      if (set[q] == i) return q;
+    return -1;
+  };
+  std::vector<ContactPoint> cps;
+  std::vector<int> csrc, cwhich;    // per contact: the source (-1: a pair) and its sub-surface
+  std::vector<int64_t> cimg;        //   a pair's image
+  auto pair_contact = [&](int i, int j, int64_t im) {
+    const int bi = body(i), bj = body(j);
+    double off[3], dx[3];
+    offset(im, off);
+    ContactPoint c;
+    c.a = bi;
+    c.b = bj;
+    for (int d = 0; d < 3; d++) dx[d] = xs[3 * bj + d] + off[d] - xs[3 * bi + d];
+    const double dist = std::sqrt(dot3(dx, dx));
+    for (int d = 0; d < 3; d++) c.n[d] = dx[d] / dist;
+    c.ra = radius[i];
+    c.rb = radius[j];
+    c.gap = solve_gap(dist - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]));
+    c.rough = params_.spin && coeffs_ && coeffs_->e_t(type[i], type[j]) != 1.0;
+    c.mu = coeffs_ ? coeffs_->friction(type[i], type[j]) : INF;
+    cps.push_back(c);
+    csrc.push_back(-1);
+    cwhich.push_back(0);
+    cimg.push_back(im);
+  };
+  auto wall_contact = [&](int i, const SourcePoint &p, int src) {
+    ContactPoint c;
+    c.a = body(i);
+    c.b = -1;
+    copy3(p.n, c.n);
+    c.ra = radius[i];
+    copy3(p.vwall, c.vb);
+    // back at zero gap by the step's end at the latest, gravity pressing it on
+    const double press = dot3(g_, p.n);
+    c.gap = solve_gap(p.gap, radius[i]) - 0.5 * press * h * h;
+    c.rough = params_.spin && p.rough;
+    c.mu = p.mu;
+    cps.push_back(c);
+    csrc.push_back(src);
+    cwhich.push_back(p.which);
+    cimg.push_back(0);
+  };
+  // the event's own contact: it rebounds with en
+  if (b >= 0)
+    pair_contact(a, b, img);
+  else
+    wall_contact(a, in, s);
+  // (or more: no closer than its gap allows by the step's end, which under gravity on a wall
+  // is the held contact's rule; the contact is then held for the rest of the step)
+  bool hold_in = false;
+  {
+    double u[3];
+    contact_velocity(bodies, cps[0], u);
+    const double rebound = -en * std::max(0.0, -dot3(u, cps[0].n)) * h;
+    hold_in = cps[0].gap <= rebound;
+    cps[0].gap = std::min(cps[0].gap, rebound);
+  }
+  // the other contacts of the moving spheres: with the spheres and the walls they touch
+  for (const Touch &c : touching) pair_contact(c.i, c.j, c.img);
+  for (int q = 0; q < nb; q++) {
+    const int i = set[q];
+    for (int src = 0; src < ns_; src++) {
+      SourcePoint pts[8];
+      const int np = sources_[src]->contact_points(i, epoch_ + t, h, &xs[3 * q], radius[i],
+                                                   wtol * radius[i], pts, 8);
+      for (int k = 0; k < np; k++)
+        if (!(b < 0 && i == a && src == s && pts[k].which == which)) wall_contact(i, pts[k], src);
+    }
+  }
+  std::vector<int> order(cps.size());
+  for (size_t k = 0; k < cps.size(); k++) order[k] = static_cast<int>(k);
+  const std::vector<ContactBody> before = bodies;
+  const ContactSolveResult r = solve_contacts(bodies, cps, order, h, params_.contact_tol * vscale,
+                                              params_.contact_iter, 0.0);
+  st.contact_sweeps = std::max(st.contact_sweeps, r.iterations);
+  st.contact_residual = std::max(st.contact_residual, r.residual);
+  if (!r.converged) {
+    if (st.unconverged == 0) st.unconverged_tag = tag[a];
+    st.unconverged++;
+  }
+  // the moving spheres take their new velocities
+  for (int q = 0; q < nb; q++) {
+    const int i = set[q];
+    const ContactBody &B0 = before[q], &B = bodies[q];
+    double k0 = mass[i] * dot3(B0.v, B0.v), k1 = mass[i] * dot3(B.v, B.v);
+    if (params_.spin) {
+      const double I = 0.4 * mass[i] * radius[i] * radius[i];
+      k0 += I * dot3(B0.w, B0.w);
+      k1 += I * dot3(B.w, B.w);
+      copy3(B.w, &w[3 * i]);
+    }
+    st.dissipated += 0.5 * (k0 - k1);
+    st.contact_dissipated += 0.5 * (k0 - k1);
+    Sphere &p = sp_[i];
+    copy3(&xs[3 * q], p.x);
+    copy3(B.v, p.v);
+    p.t = t;
+    count_[i]++;
+  }
+  // tallies: the walls' forces, the virial, the event
+  for (size_t k = 0; k < cps.size(); k++) {
+    const ContactPoint &c = cps[k];
+    if (csrc[k] >= 0) {
+      sources_[csrc[k]]->contact_impulse(cwhich[k], c.P);
+      continue;
+    }
+    add_contact_virial(c, c.ra + c.rb, st);
+  }
+  const double tabs = epoch_ + t;
+  for (int i : {a, b}) {
+    if (i < 0) continue;
+    last_collision[i] = tabs;
+    if (++events[i] > st.max_events) {
+      st.max_events = events[i];
+      st.max_events_index = i;
+    }
+  }
+  if (b >= 0)
+    st.collisions++;
+  else
+    st.source_events++;
+  st.impacts++;
+  // every contact of the solve now keeps its gap open until the step's end (pairs move apart
+  // along straight lines, a sphere leaves a plane at least as fast as gravity brings it back
+  // by then): they are held for the rest of the step
+  (void) hold_in;
+  // (the region's spheres' other contacts held so far, with spheres outside it or grown apart,
+  // are collisions again)
+  for (int i : set) release(i);
+  for (size_t k = 0; k < cps.size(); k++) {
+    const ContactPoint &c = cps[k];
+    const int i = set[c.a];
+    if (csrc[k] >= 0) {
+      exclude(i, -1 - csrc[k], cwhich[k]);
+      continue;
+    }
+    const int j = set[c.b];
+    const int64_t im = k == 0 ? img : cimg[k];
+    exclude(i, j, im);
+    exclude(j, i, negate_image(im));
+  }
+  // the moved spheres predicted again
+  const std::vector<int> moved = set;
+  for (int i : set) depth_[i] = -1;
+  for (int i : moved) predict_shell(i, t);
+  for (int i : moved) {
+    for (int q = 0; q < ns_; q++) predict_source(i, q, t);
+    predict_pairs(i, t, -1, 0);
+    update_key(i);
+  }
+  return true;
+}
+
 void EventEngine::set_contact_memory(const std::vector<ContactRecord> &m)
 {
   memo_.clear();
   for (const ContactRecord &r : m) {
-    Memo &e = memo_[{r.a, r.b, static_cast<int64_t>(r.which)}];
+    Memo &e = memo_[{r.a, r.b, r.key}];
     copy3(r.P, e.P);
     e.captured = false;
   }
@@ -1532,7 +1790,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
       const double un =
           (vj[0] - vi[0]) * nrm[0] + (vj[1] - vi[1]) * nrm[1] + (vj[2] - vi[2]) * nrm[2];
       const CKey key{tag[i], tag[j], e.img};
-      if (-un > vc && old.find(key) == old.end()) continue;
+      if (std::fabs(un) > vc && old.find(key) == old.end()) continue;    // (a new one: slow)
       Cand c;
       c.key = key;
       c.i = i;
@@ -1560,7 +1818,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
         const double un = (p.vwall[0] - vi[0]) * p.n[0] + (p.vwall[1] - vi[1]) * p.n[1] +
             (p.vwall[2] - vi[2]) * p.n[2];
         const CKey key{tag[i], -1 - s, p.which};
-        if (-un > vc && old.find(key) == old.end()) continue;
+        if (std::fabs(un) > vc && old.find(key) == old.end()) continue;
         Cand c;
         c.key = key;
         c.i = i;
@@ -1657,13 +1915,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
       });
   }
   for (std::vector<int> &g : groups) {
-    // small groups for the least impulses (proximal iterations: the loads of equally compliant
-    // contacts where the contact laws leave them open), with room for their slower start;
-    // large ones by plain PGS
-    const bool small = static_cast<int>(g.size()) <= SMALL_GROUP;
-    const ContactSolveResult r = solve_contacts(
-        bodies, cps, g, T, tol, small ? 100 * params_.contact_iter : params_.contact_iter,
-        small ? 0.1 : 0.0);
+    const ContactSolveResult r = solve_contacts(bodies, cps, g, T, tol, params_.contact_iter);
     st.contact_sweeps = std::max(st.contact_sweeps, r.iterations);
     st.contact_residual = std::max(st.contact_residual, r.residual);
     if (!r.converged) {
@@ -1709,15 +1961,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
     if (c.j >= 0) {
       exclude(c.i, c.j, c.img);
       exclude(c.j, c.i, negate_image(c.img));
-      // r_ab (x) J_a with r_ab = -(x_b - x_a) = -n |r|, J_a = -P
-      double dx[3];
-      for (int d = 0; d < 3; d++) dx[d] = cp.n[d] * (cp.ra + cp.rb + cp.gap);
-      st.virial[0] += dx[0] * cp.P[0];
-      st.virial[1] += dx[1] * cp.P[1];
-      st.virial[2] += dx[2] * cp.P[2];
-      st.virial[3] += dx[0] * cp.P[1];
-      st.virial[4] += dx[0] * cp.P[2];
-      st.virial[5] += dx[1] * cp.P[2];
+      add_contact_virial(cp, cp.ra + cp.rb + cp.gap, st);
     } else {
       st.wall_contacts++;
       exclude(c.i, c.j, c.img);
@@ -1727,6 +1971,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
     r.a = c.key.a;
     r.b = c.key.b;
     r.which = c.j >= 0 ? 0 : static_cast<int>(c.img);
+    r.key = c.key.c;
     copy3(cp.P, r.P);
     copy3(cp.n, r.n);
     r.gap = cand[k].gap;

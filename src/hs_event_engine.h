@@ -100,7 +100,7 @@ struct EngineParams {
   // endured in the last step, or that collided 'capture' times in it, are held by one
   // contact-dynamics solve per step instead of collisions (replicated mode only)
   bool contacts = false;
-  double contact_gap = 1e-6;
+  double contact_gap = 1e-3;
   double contact_speed = 0.0;
   int contact_iter = 1000;       // most sweeps of one group
   double contact_tol = 1e-10;    // a group is solved when no sweep changes a contact velocity
@@ -134,6 +134,7 @@ struct StepStats {
   int64_t wall_contacts = 0;        //   of which with sources
   int64_t groups = 0;               // connected groups of them
   int64_t captures = 0;             // contacts made enduring within the step (repeated collisions)
+  int64_t impacts = 0;              // events resolved over a group held by the solve
   int contact_sweeps = 0;           // most sweeps of one group
   double contact_residual = 0.0;    // largest final residual of a group (velocity)
   int64_t unconverged = 0;          // groups that reached contact_iter sweeps
@@ -161,6 +162,7 @@ struct SourcePoint {
                                   // mean over the step (so that the gap at the step end is exact)
   double mu = std::numeric_limits<double>::infinity();
   bool rough = false;    // tangential impulses
+  double en = 1.0;       // normal restitution of a collision with it
 };
 
 struct SourceResult {
@@ -385,6 +387,7 @@ class EventEngine {
   struct ContactRecord {
     int64_t a, b;
     int which;
+    int64_t key = 0;    // the contact's key: the pair's packed image, or the sub-surface
     double P[3], n[3], gap;
     bool sliding;
   };
@@ -605,9 +608,13 @@ class EventEngine {
   void exclude(int i, int j, int64_t img);
   void release(int i);    // sphere i's trajectory changed: its contacts are collisions again
   void contact_phase(double t, StepStats &st);
-  static constexpr int SMALL_GROUP = 64;    // groups solved for the least impulses
-  bool count_hit(const CKey &k);            // counts a collision; true when it is to be captured
+  bool count_hit(const CKey &k);    // counts a collision; true when it is to be captured
   void capture_source(int i, int s, int which, double t, StepStats &st);
+  // an event of a sphere held in a group: the impact resolved over the group near it
+  static constexpr int IMPACT_DEPTH = 1 << 30;    // contacts from the event to the spheres it moves
+  std::vector<int> depth_;
+  bool group_impact(int a, int b, int64_t img, int s, int which, double t, double en,
+                    StepStats &st);
   void predict_source(int i, int s, double t, bool may_defer = false);
   void predict_shell(int i, double t);
   void predict(int i, double t, int skip = -1, int64_t skip_img = 0);

@@ -855,6 +855,7 @@ int Wall::contact_points(int i, double t, double T, const double *x, double radi
     }
     p.mu = mu;
     p.rough = et != 1.0;
+    p.en = en;
     np++;
   }
   return np;

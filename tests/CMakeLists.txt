@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # LAMMPS-free kernel tests
 add_executable(test_kernels unit/test_collision.cpp unit/test_contact.cpp unit/test_engine.cpp
+  unit/test_contact_solve.cpp
   unit/test_wall.cpp unit/test_psi6.cpp unit/test_msd.cpp
   unit/test_strings.cpp unit/test_trajectory.cpp unit/test_gravity.cpp unit/test_shell_grid.cpp
   unit/test_small_list.cpp
@@ -52,6 +53,22 @@ add_test(NAME example_vibrated_ball
      /impacts in/ { n = \$2; per = \$5 }
      END { if (!found || (m - p) > 1e-4 || (p - m) > 1e-4 || n < per - 1 || n > per + 1) exit 1 }")
 set_tests_properties(example_vibrated_ball PROPERTIES LABELS examples TIMEOUT 300)
+
+# A pour that comes to rest on enduring contacts (contact yes): no event at rest, the floor
+# carries the weight, nothing sinks, no guard, energy kept; the translational energy left is that
+# of a sphere or two that still roll freely on the floor (no rolling resistance in the model)
+add_test(NAME example_pour
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR}/examples/pour in.pour
+    "/^events in the last/ { ev = \$7 + 0; f1 = 1 }
+     /^floor force/ { ff = \$3 + 0; w = \$5 + 0; f2 = 1 }
+     /^lowest sphere/ { low = \$7 + 0 }
+     /^kinetic energy per sphere/ { ke = \$5 + 0 }
+     /^guards:/ { g = \$3 + \$5 + \$7; f3 = 1 }
+     /^energy balance drift/ { dr = \$9 + 0 }
+     END { if (!f1 || !f2 || !f3 || ev != 0 || ff - w > 1e-6 || w - ff > 1e-6 || low > 1e-9 ||
+               ke > 1e-6 || g != 0 || dr > 1e-9 || dr < -1e-9) exit 1 }")
+set_tests_properties(example_pour PROPERTIES LABELS examples TIMEOUT 300)
 
 # A self-gravitating cloud collapses into a rubble pile: a random packing, and the energy
 # (kinetic + rotational + potential + dissipated) kept to 1 %; on one rank (direct sum) and on

@@ -7,9 +7,11 @@
 #include "atom.h"
 #include "fix.h"
 #include "modify.h"
+#include "comm.h"
 #include "update.h"
 
 #include <cmath>
+#include <cstdio>
 
 namespace {
 
@@ -187,6 +189,120 @@ TEST_F(ContactTest, BadInput)
                    command("fix hs all nve/hardsphere contact maybe"));
   EXPECT_LMP_ERROR("contact yes works with parallel replicated only",
                    command("fix hs all nve/hardsphere contact yes parallel domain"));
+}
+
+}    // namespace
+
+namespace {
+
+// 36 spheres poured into a box with a rough floor and smooth side walls, without any guard
+// (tc 0): they come to rest held by the solve. At rest no event happens, the floor carries the
+// weight, no sphere sinks into the floor or overlaps another by more than 1e-9 D, the potential
+// energy stays put, each step needs at most two sweeps, and the energy balance (kinetic,
+// rotational, potential and dissipated) holds to round-off throughout.
+TEST_F(ContactTest, PourComesToRest)
+{
+  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block 0 4.3 0 4.3 -1 20",
+            "create_box 1 b", "lattice sc 0.512 origin 0.5 0.5 0.5",
+            "region src block 0 2.9 0 2.9 0.5 3.9 units lattice", "create_atoms 1 region src"});
+  unit_spheres();
+  commands({"velocity all create 1.0 4928 loop geom", "velocity all set NULL NULL 0 sum yes",
+            "pair_coeff 1 1 0.5 0.5 0.5",
+            // (while the bed settles, solves that reach contact_iter leave overlaps of up to
+            // about 1e-7 D, which the next steps remove: the split runs' checks only warn)
+            "fix hs all nve/hardsphere gravity 0 0 -1 contact yes overlap warn",
+            "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.5",
+            "fix side all wall/hardsphere 0.5 1.0 box 0 4.3 0 4.3 NULL NULL", "timestep 0.02",
+            "compute rot all erotate/sphere", "thermo_style custom step ke c_rot pe",
+            "thermo_modify norm no", "run 0"});
+  const double e0 = value("ke+c_rot+pe+f_hs[7]");
+  for (int block = 0; block < 10; block++) {
+    command("run 100");
+    EXPECT_NEAR(value("ke+c_rot+pe+f_hs[7]"), e0, 1e-9 * std::fabs(e0)) << block;
+  }
+  command("run 200");
+  const double events = fixvec("hs", 2) + fixvec("hs", 4);
+  command("run 200");
+  EXPECT_EQ(fixvec("hs", 2) + fixvec("hs", 4), events);
+  EXPECT_NEAR(-fixvec("floor", 5), 36.0, 1e-6);
+  EXPECT_LE(fixvec("hs", 16), 2.0);
+  // (what moves still rolls or spins freely on the floor: rigid spheres with Coulomb point
+  // contacts have no rolling or twisting resistance)
+  EXPECT_LT(value("ke") / 36.0, 1e-6);
+  const double pe = value("pe");
+  command("run 100");
+  EXPECT_NEAR(value("pe"), pe, 1e-12 * std::fabs(pe));    // nothing settles or sinks any more
+  EXPECT_GT(min_pair_gap(), -1e-9);
+  EXPECT_GT(value("bound(all,zmin)") - 0.5, -1e-9);
+  EXPECT_EQ(fixvec("hs", 8) + fixvec("hs", 9) + fixvec("hs", 10), 0.0);
+  EXPECT_NEAR(value("ke+c_rot+pe+f_hs[7]"), e0, 1e-9 * std::fabs(e0));
+}
+
+}    // namespace
+
+namespace {
+
+// The restart file keeps the solve's warm start: a column of 10 continued from a file starts
+// with its impulses and needs one sweep in its first step (from zero: a dozen), and carries the
+// same floor force.
+TEST_F(ContactTest, RestartKeepsTheWarmStart)
+{
+  const std::string file = "hs_contact_restart.bin";
+  auto setup = [&]() {
+    commands({"units lj", "atom_style sphere", "boundary f f f",
+              "region b block -3 3 -3 3 -1 12", "create_box 1 b"});
+    for (int k = 0; k < 10; k++)
+      command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
+    unit_spheres();
+    commands({"pair_coeff 1 1 0.5 1.0"});
+  };
+  setup();
+  commands({"fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+            "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01",
+            "run 1"});
+  EXPECT_GT(fixvec("hs", 16), 1.0);    // from zero
+  command("run 100");
+  command("write_restart " + file);
+  command("run 1");
+  EXPECT_EQ(fixvec("hs", 16), 1.0);
+  destroy();
+  create();
+  commands({"read_restart " + file, "pair_style hardsphere", "pair_coeff 1 1 0.5 1.0",
+            "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+            "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01", "run 1"});
+  EXPECT_EQ(fixvec("hs", 16), 1.0);
+  EXPECT_NEAR(-fixvec("floor", 5), 10.0, 1e-9);
+  if (lmp->comm->me == 0) std::remove(file.c_str());
+}
+
+}    // namespace
+
+namespace {
+
+// A dilute gas in which no contact endures (no gravity: only contacts at rest would) runs to
+// the last bit as without the solve.
+TEST_F(ContactTest, DiluteGasUnchangedToTheLastBit)
+{
+  std::vector<double> ref;
+  for (const std::string mode : {"no", "yes"}) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary p p p", "region b block 0 8 0 8 0 8",
+              "create_box 1 b", "create_atoms 1 random 120 4821 NULL overlap 1.05 maxtry 200"});
+    unit_spheres();
+    commands({"velocity all create 1.0 2211 loop geom", "pair_coeff 1 1 0.8 0.6",
+              "fix hs all nve/hardsphere contact " + mode, "timestep 0.01", "run 300"});
+    auto s = global_state(lmp);
+    if (ref.empty())
+      ref = s;
+    else
+      EXPECT_EQ(max_abs_diff(s, ref), 0.0);
+    EXPECT_GT(fixvec("hs", 2), 100.0);    // it did collide
+    if (mode == "yes") {
+      EXPECT_EQ(fixvec("hs", 14), 0.0);
+      EXPECT_EQ(fixvec("hs", 18), 0.0);
+    }
+  }
 }
 
 }    // namespace

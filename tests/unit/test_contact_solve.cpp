@@ -1,0 +1,137 @@
+// The contact-dynamics solve (hs_contact_solve.h) against statics.
+
+#include "hs_contact_solve.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace HardSphere;
+
+namespace {
+
+ContactBody falling(double T, double g = 1.0)
+{
+  ContactBody b;
+  for (int d = 0; d < 3; d++) b.v[d] = b.w[d] = 0.0;
+  b.v[2] = -g * T;
+  b.invm = 1.0;
+  b.invI = 0.0;
+  return b;
+}
+
+ContactPoint contact(int a, int b, double nx, double ny, double nz)
+{
+  ContactPoint c;
+  const double l = std::sqrt(nx * nx + ny * ny + nz * nz);
+  c.a = a;
+  c.b = b;
+  c.n[0] = nx / l;
+  c.n[1] = ny / l;
+  c.n[2] = nz / l;
+  c.ra = 0.5;
+  c.rb = b >= 0 ? 0.5 : 0.0;
+  return c;
+}
+
+}    // namespace
+
+// A column of n unit spheres on a floor: each contact carries the weight above it, the floor
+// all of it, and every sphere ends at rest; solved from zero in a few dozen sweeps (the
+// conjugate-gradient subspace steps; Gauss-Seidel alone needs about n^2).
+TEST(ContactSolve, ColumnCarriesItsWeight)
+{
+  const double T = 0.01;
+  for (int n : {1, 10, 30}) {
+    std::vector<ContactBody> b(n, falling(T));
+    std::vector<ContactPoint> c;
+    c.push_back(contact(0, -1, 0, 0, -1));
+    for (int k = 1; k < n; k++) c.push_back(contact(k - 1, k, 0, 0, 1));
+    std::vector<int> order;
+    for (int k = n - 1; k >= 0; k--) order.push_back(k);
+    const auto r = solve_contacts(b, c, order, T, 1e-14, 1000);
+    EXPECT_TRUE(r.converged) << n;
+    EXPECT_LT(r.iterations, 100) << n;
+    EXPECT_NEAR(-c[0].P[2] / T, n, 1e-10 * n);
+    for (int k = 1; k < n; k++) EXPECT_NEAR(c[k].P[2] / T, n - k, 1e-10 * n) << n << " " << k;
+    for (int k = 0; k < n; k++) EXPECT_NEAR(b[k].v[2], 0.0, 1e-13) << n << " " << k;
+    // warm-started from its own solution: one sweep
+    for (auto &B : b) B = falling(T);
+    const auto r2 = solve_contacts(b, c, order, T, 1e-14, 1000);
+    EXPECT_EQ(r2.iterations, 1) << n;
+  }
+}
+
+// The frictionless wedge: statics leave the load of the contact between the lower spheres open
+// (any load there is balanced by the side walls); the solve gives the least impulses, those of
+// equally compliant contacts: nothing there, W / (2 sqrt 3) on each wall, W / sqrt 3 on each
+// upper contact, 1.5 W under each lower sphere.
+TEST(ContactSolve, WedgeTakesTheLeastImpulses)
+{
+  const double T = 0.01, s3 = std::sqrt(3.0);
+  std::vector<ContactBody> b(3, falling(T));
+  std::vector<ContactPoint> c = {contact(0, -1, -1, 0, 0), contact(0, -1, 0, 0, -1),
+                                 contact(0, 1, 1, 0, 0),   contact(0, 2, 0.5, 0, s3 / 2),
+                                 contact(1, -1, 1, 0, 0),  contact(1, -1, 0, 0, -1),
+                                 contact(1, 2, -0.5, 0, s3 / 2)};
+  const std::vector<int> order = {3, 6, 0, 2, 4, 1, 5};
+  const auto r = solve_contacts(b, c, order, T, 1e-14, 1000);
+  EXPECT_TRUE(r.converged);
+  auto force = [&](int k) {
+    return std::sqrt(c[k].P[0] * c[k].P[0] + c[k].P[1] * c[k].P[1] + c[k].P[2] * c[k].P[2]) / T;
+  };
+  EXPECT_NEAR(force(0), 1 / (2 * s3), 1e-10);
+  EXPECT_NEAR(force(4), 1 / (2 * s3), 1e-10);
+  EXPECT_NEAR(force(2), 0.0, 1e-10);
+  EXPECT_NEAR(force(3), 1 / s3, 1e-10);
+  EXPECT_NEAR(force(6), 1 / s3, 1e-10);
+  EXPECT_NEAR(force(1), 1.5, 1e-10);
+  EXPECT_NEAR(force(5), 1.5, 1e-10);
+}
+
+// A solid sphere (I = 2/5 m R^2) pushed along a rough floor: it sticks (the tangential impulse
+// (2/7) m u_t, rolling) while that is within mu times the normal impulse, and slides with the
+// cap mu P_n otherwise; spin from the tangential impulse, R P_t / I.
+TEST(ContactSolve, CoulombCapsTheTangentialImpulse)
+{
+  const double T = 0.01, R = 0.5, ux = 0.01;
+  for (double mu : {1.0, 0.1}) {
+    ContactBody s = falling(T);
+    s.v[0] = ux;
+    s.invI = 1.0 / (0.4 * R * R);
+    std::vector<ContactBody> b = {s};
+    ContactPoint c = contact(0, -1, 0, 0, -1);
+    c.ra = R;
+    c.rough = true;
+    c.mu = mu;
+    std::vector<ContactPoint> cs = {c};
+    const auto r = solve_contacts(b, cs, {0}, T, 1e-15, 100);
+    EXPECT_TRUE(r.converged);
+    const double pn = -cs[0].P[2], pt = cs[0].P[0];    // P on the floor, -P on the sphere
+    EXPECT_NEAR(pn, T, 1e-15);
+    const bool sticks = 2.0 / 7.0 * ux <= mu * T;
+    EXPECT_EQ(sticks, mu == 1.0);
+    EXPECT_NEAR(pt, sticks ? 2.0 / 7.0 * ux : mu * T, 1e-14) << mu;
+    EXPECT_NEAR(b[0].v[0], ux - pt, 1e-14);
+    EXPECT_NEAR(b[0].w[1], R * pt / (0.4 * R * R), 1e-12);
+    if (sticks) EXPECT_NEAR(b[0].v[0] - R * b[0].w[1], 0.0, 1e-14);    // rolls
+  }
+}
+
+// The gap term: an open gap may close within the step, never more; a contact that is separating
+// takes no impulse.
+TEST(ContactSolve, GapMayCloseButNotOverlap)
+{
+  const double T = 0.01;
+  std::vector<ContactBody> b = {falling(T, 10.0)};    // would travel 0.001 in the step
+  ContactPoint c = contact(0, -1, 0, 0, -1);
+  c.gap = 4e-4;
+  std::vector<ContactPoint> cs = {c};
+  solve_contacts(b, cs, {0}, T, 1e-15, 100);
+  EXPECT_NEAR(b[0].v[2] * T, -4e-4, 1e-17);    // ends exactly touching
+  b[0].v[2] = 0.01;                            // moving away
+  cs[0].P[0] = cs[0].P[1] = cs[0].P[2] = 0.0;
+  solve_contacts(b, cs, {0}, T, 1e-15, 100);
+  EXPECT_EQ(cs[0].P[2], 0.0);
+  EXPECT_EQ(b[0].v[2], 0.01);
+}
