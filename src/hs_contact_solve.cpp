@@ -188,6 +188,8 @@ static int subspace_step(std::vector<ContactBody> &bodies, std::vector<ContactPo
   }
   int it = 0;
   const double stop = tol * tol;
+  double rs_best = rs;
+  std::vector<double> xbest(x);
   std::vector<ContactBody> dz = zero;
   while (it < SUBSPACE_MAX_CG && rs > stop) {
     for (size_t b = 0; b < dz.size(); b++)
@@ -215,7 +217,16 @@ static int subspace_step(std::vector<ContactBody> &bodies, std::vector<ContactPo
     for (int k = 0; k < 3 * m; k++) p[k] = r[k] + beta * p[k];
     rs = rs1;
     it++;
+    // (on an inconsistent set, e.g. a closed loop asked to open or targets that a sphere's
+    // contacts cannot all meet, the residual stops falling and the iterates run off along the
+    // singular directions: the best one is kept)
+    if (rs < rs_best) {
+      rs_best = rs;
+      xbest = x;
+    } else if (rs > 1e4 * rs_best)
+      break;
   }
+  x.swap(xbest);
   // the new impulses, back on the cones, applied; kept only where they bring the contacts
   // closer to their laws (a step on an inconsistent set, such as a closed loop asked to open,
   // is dropped)

@@ -5,9 +5,9 @@
 #include "hs_testing.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "fix.h"
 #include "modify.h"
-#include "comm.h"
 #include "update.h"
 
 #include <cmath>
@@ -35,7 +35,8 @@ class ContactTest : public LAMMPSFixture {
         for (int c = 0; c < cols; c++) flat[r * cols + c] = fix->array_local[r][c];
     MPI_Bcast(flat.data(), rows * cols, MPI_DOUBLE, 0, lmp->world);
     std::vector<std::vector<double>> out(rows);
-    for (int r = 0; r < rows; r++) out[r].assign(flat.begin() + r * cols, flat.begin() + (r + 1) * cols);
+    for (int r = 0; r < rows; r++)
+      out[r].assign(flat.begin() + r * cols, flat.begin() + (r + 1) * cols);
     return out;
   }
   // normal force of the contact between atoms a and b (b = 0: with wall number w)
@@ -97,31 +98,36 @@ TEST_F(ContactTest, WedgeHoldsWithItsStaticForces)
 }
 
 // A sphere placed exactly on a floor, and a column of 10 on it, under gravity with no guard
-// (tc 0): the floor carries the weight, nothing sinks, no event happens.
+// (tc 0): the floor carries the weight, nothing sinks, no event happens. Gravity as the fix's
+// keyword (exact drift), in linear drift mode (kicks), and as LAMMPS's fix gravity (a force).
 TEST_F(ContactTest, FloorAndColumnCarryTheirWeight)
 {
-  for (int n : {1, 10}) {
-    destroy();
-    create();
-    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
-              "create_box 1 b"});
-    for (int k = 0; k < n; k++)
-      command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
-    unit_spheres();
-    commands({"pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
-              "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01",
-              "run 5000"});
-    EXPECT_NEAR(-fixvec("floor", 5), n, 1e-9 * n) << n;
-    auto s = global_state(lmp);
-    for (int k = 0; k < n; k++) {
-      EXPECT_NEAR(s[9 * k + 2], 0.5 + k, 1e-9) << n << " " << k;
-      EXPECT_LT(std::fabs(s[9 * k + 5]), 1e-9) << n << " " << k;
+  const std::vector<std::string> forms = {"gravity 0 0 -1", "drift linear gravity 0 0 -1", ""};
+  for (const std::string &form : forms)
+    for (int n : {1, 10}) {
+      destroy();
+      create();
+      commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
+                "create_box 1 b"});
+      for (int k = 0; k < n; k++)
+        command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
+      unit_spheres();
+      commands({"pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere contact yes " + form});
+      if (form.empty()) command("fix g all gravity 1.0 vector 0 0 -1");
+      commands(
+          {"fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01", "run 5000"});
+      SCOPED_TRACE(form.empty() ? "fix gravity" : form);
+      EXPECT_NEAR(-fixvec("floor", 5), n, 1e-9 * n) << n;
+      auto s = global_state(lmp);
+      for (int k = 0; k < n; k++) {
+        EXPECT_NEAR(s[9 * k + 2], 0.5 + k, 1e-9) << n << " " << k;
+        EXPECT_LT(std::fabs(s[9 * k + 5]), 1e-9) << n << " " << k;
+      }
+      for (int k = 1; k < n; k++) EXPECT_NEAR(contact_force(k, k + 1), n - k, 1e-9 * n) << k;
+      EXPECT_EQ(fixvec("hs", 2), 0.0) << n;
+      EXPECT_EQ(fixvec("floor", 2), 0.0) << n;
+      EXPECT_EQ(fixvec("hs", 8) + fixvec("hs", 9) + fixvec("hs", 10), 0.0) << n;    // no guard
     }
-    for (int k = 1; k < n; k++) EXPECT_NEAR(contact_force(k, k + 1), n - k, 1e-9 * n) << k;
-    EXPECT_EQ(fixvec("hs", 2), 0.0) << n;
-    EXPECT_EQ(fixvec("floor", 2), 0.0) << n;
-    EXPECT_EQ(fixvec("hs", 8) + fixvec("hs", 9) + fixvec("hs", 10), 0.0) << n;    // no guard
-  }
 }
 
 // A sphere on a rough plane tilted by theta (wall e_t = 0, friction mu): while
@@ -144,15 +150,15 @@ TEST_F(ContactTest, InclineRollsOrSlides)
         command(fmt::format("create_atoms 1 single {:.17g} 0 {:.17g} units box",
                             R * n[0] + 2 * R * k * dn[0], R * n[2] + 2 * R * k * dn[2]));
       unit_spheres();
-      commands({"pair_coeff 1 1 0.5 1.0",
-                "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+      commands({"pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
                 fmt::format("fix slope all wall/hardsphere 0.5 0.0 plane 0 0 0 {:.17g} 0 {:.17g} "
                             "mu {}",
                             n[0], n[2], mu),
                 fmt::format("timestep {}", dt), fmt::format("run {}", steps)});
       const bool rolls = std::tan(th) <= 3.5 * mu;
       EXPECT_EQ(rolls, mu == 0.2);
-      const double a = rolls ? 5.0 / 7.0 * g * std::sin(th) : g * (std::sin(th) - mu * std::cos(th));
+      const double a = rolls ? 5.0 / 7.0 * g * std::sin(th)
+                             : g * (std::sin(th) - mu * std::cos(th));
       const double wdot = rolls ? a / R : 2.5 * mu * g * std::cos(th) / R;
       auto s = global_state(lmp);
       for (int k = 0; k < row; k++) {
@@ -249,8 +255,8 @@ TEST_F(ContactTest, RestartKeepsTheWarmStart)
 {
   const std::string file = "hs_contact_restart.bin";
   auto setup = [&]() {
-    commands({"units lj", "atom_style sphere", "boundary f f f",
-              "region b block -3 3 -3 3 -1 12", "create_box 1 b"});
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
+              "create_box 1 b"});
     for (int k = 0; k < 10; k++)
       command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
     unit_spheres();
@@ -258,8 +264,7 @@ TEST_F(ContactTest, RestartKeepsTheWarmStart)
   };
   setup();
   commands({"fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
-            "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01",
-            "run 1"});
+            "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01", "run 1"});
   EXPECT_GT(fixvec("hs", 16), 1.0);    // from zero
   command("run 100");
   command("write_restart " + file);
