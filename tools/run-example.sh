@@ -23,6 +23,7 @@ Examples (examples/<name>/):
   vibrated_ball   a ball on a vibrated plate locks onto the period-1 orbit
   drum            a rotating rough drum
   rubble_pile     a self-gravitating cloud collapsing into a rubble pile
+  pour            36 spheres poured into a box come to rest on enduring contacts (contact yes)
 For an example run from its input deck ARGS are passed to lmp (e.g. -var name value).
 
 Options:
