@@ -311,3 +311,46 @@ TEST_F(ContactTest, DiluteGasUnchangedToTheLastBit)
 }
 
 }    // namespace
+
+namespace {
+
+// The solve's impulses enter the virial: a column of 10 at rest, each contact carrying the
+// weight above it over one diameter, gives pzz = (1 + 2 + ... + 9) W D / V. A solve cut short
+// by contact_iter is reported once per run, with its residual and an atom of its group, and
+// counted in thermo.
+TEST_F(ContactTest, VirialAndUnconvergedSolve)
+{
+  for (int iter : {1000, 1}) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
+              "create_box 1 b"});
+    for (int k = 0; k < 10; k++)
+      command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
+    unit_spheres();
+    const std::string logfile = "contact_iter_" + std::to_string(nprocs()) + ".log";
+    commands(
+        {"pair_coeff 1 1 0.5 1.0",
+         fmt::format("fix hs all nve/hardsphere gravity 0 0 -1 contact yes contact_iter {}", iter),
+         "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1",
+         "compute p all pressure NULL virial", "thermo_style custom step c_p[3]", "timestep 0.01",
+         "log " + logfile, "run 5", "log none"});
+    const std::string text = rank0_text(logfile);
+    const int me = lmp->comm->me;
+    if (iter == 1) {
+      if (me == 0) {
+        EXPECT_NE(text.find("not solved to contact_tol = 1e-10 within contact_iter = 1 sweeps at "
+                            "step 1"),
+                  std::string::npos);
+        EXPECT_EQ(text.find("not solved", text.find("not solved") + 1), std::string::npos);
+      }
+      EXPECT_GT(fixvec("hs", 17), 1e-6);    // the residual
+      continue;
+    }
+    if (me == 0) EXPECT_EQ(text.find("not solved"), std::string::npos);
+    command("run 100");
+    EXPECT_NEAR(value("c_p[3]"), 45.0 / value("vol"), 1e-9);
+  }
+}
+
+}    // namespace
