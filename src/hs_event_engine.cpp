@@ -1680,7 +1680,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
       sources_[csrc[k]]->contact_impulse(cwhich[k], c.P);
       continue;
     }
-    add_contact_virial(c, c.ra + c.rb, st);
+    if (owned[set[c.a]]) add_contact_virial(c, c.ra + c.rb, st);    // (once over the ranks)
   }
   const double tabs = epoch_ + t;
   for (int i : {a, b}) {
@@ -1961,7 +1961,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
     if (c.j >= 0) {
       exclude(c.i, c.j, c.img);
       exclude(c.j, c.i, negate_image(c.img));
-      add_contact_virial(cp, cp.ra + cp.rb + cp.gap, st);
+      if (owned[c.i]) add_contact_virial(cp, cp.ra + cp.rb + cp.gap, st);    // (once over ranks)
     } else {
       st.wall_contacts++;
       exclude(c.i, c.j, c.img);
