@@ -354,3 +354,41 @@ TEST_F(ContactTest, VirialAndUnconvergedSolve)
 }
 
 }    // namespace
+
+namespace {
+
+// The pour on any number of ranks (replicated mode: every rank solves every group, ordered by
+// atom IDs and heights) gives the serial result, its enduring contacts and floor force included.
+TEST_F(ContactTest, PourSameOnAnyRankCount)
+{
+  auto run = [&](LAMMPS_NS::LAMMPS *l) {
+    LAMMPS_NS::LAMMPS *keep = lmp;
+    lmp = l;
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block 0 4 0 4 -1 20",
+              "create_box 1 b", "lattice sc 0.512 origin 0.5 0.5 0.5",
+              "region src block 0 2.9 0 2.9 0.5 3.9 units lattice", "create_atoms 1 region src"});
+    unit_spheres();
+    commands({"variable vx atom sin(id*12.9898)", "variable vy atom cos(id*78.233)",
+              "velocity all set v_vx v_vy 0", "pair_coeff 1 1 0.5 0.5 0.5",
+              "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+              "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.5",
+              "fix side all wall/hardsphere 0.5 1.0 box 0 4 0 4 NULL NULL", "timestep 0.02",
+              "run 400"});
+    lmp = keep;
+  };
+  auto *ref = serial_reference();
+  run(ref);
+  auto serial = global_state(ref);
+  const double contacts_ref = ref->modify->get_fix_by_id("hs")->compute_vector(13);
+  const double floor_ref = ref->modify->get_fix_by_id("floor")->compute_vector(4);
+  delete ref;
+  create();
+  run(lmp);
+  auto mine = global_state(lmp);
+  EXPECT_GT(contacts_ref, 20.0);
+  EXPECT_EQ(fixvec("hs", 14), contacts_ref);
+  EXPECT_EQ(fixvec("floor", 5), floor_ref);
+  EXPECT_EQ(max_abs_diff(mine, serial), 0.0);
+}
+
+}    // namespace
