@@ -392,3 +392,31 @@ TEST_F(ContactTest, PourSameOnAnyRankCount)
 }
 
 }    // namespace
+
+namespace {
+
+// fix pour inserts spheres under LAMMPS's fix gravity (a force: the solve takes the half kick
+// that follows the step from the accelerations): the 15 spheres settle, and at rest the floor
+// carries their weight, mass(all) g, to round-off, with no event and nothing below the floor.
+TEST_F(ContactTest, FixPourUnderFixGravitySettles)
+{
+  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block 0 3.3 0 3.3 -1 12",
+            "create_box 1 b", "region ins block 0.6 2.7 0.6 2.7 4 11", "pair_style hardsphere",
+            "pair_coeff 1 1 0.5 0.5 0.5", "fix g all gravity 1.0 vector 0 0 -1",
+            "fix hs all nve/hardsphere contact yes",
+            "fix p all pour 15 1 4767 region ins diam one 1.0 dens 1.9 1.9 vel 0 0 0 0 -1",
+            "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.5",
+            "fix side all wall/hardsphere 0.5 1.0 box 0 3.3 0 3.3 NULL NULL", "timestep 0.02",
+            "run 1200"});
+  ASSERT_EQ(lmp->atom->natoms, 15);
+  const double events = fixvec("hs", 2) + fixvec("hs", 4);
+  command("run 200");
+  EXPECT_EQ(fixvec("hs", 2) + fixvec("hs", 4), events);
+  const double weight = value("mass(all)");
+  EXPECT_NEAR(-fixvec("floor", 5), weight, 1e-9 * weight);
+  EXPECT_GT(value("bound(all,zmin)") - 0.5, -1e-9);
+  EXPECT_GT(min_pair_gap(), -1e-9);
+  EXPECT_EQ(fixvec("hs", 8) + fixvec("hs", 9) + fixvec("hs", 10), 0.0);
+}
+
+}    // namespace
