@@ -49,7 +49,8 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int NPACK = 18;    // tag type x3 v3 w3 radius rmass lastcoll mask accel3
+// tag type x3 v3 w3 radius rmass lastcoll mask, and with contact yes accel3 (npack())
+static constexpr int NPACK = 15, NPACK_CONTACT = 18;
 static constexpr int NWARN_MAX = 10;
 static constexpr double NEVER = -1e300;
 
@@ -650,11 +651,12 @@ void FixNVEHardsphere::gather(bool synced)
   const int nmine = static_cast<int>(mine.size());
   const bool one = comm->nprocs == 1;
   int n = nmine, mystart = 0;
+  const int NP = npack();
   if (!one) {
-    sendbuf.resize((size_t) NPACK * nmine);
+    sendbuf.resize((size_t) NP * nmine);
     for (int m = 0; m < nmine; m++) {
       const int i = mine[m];
-      double *b = &sendbuf[(size_t) NPACK * m];
+      double *b = &sendbuf[(size_t) NP * m];
       b[0] = (double) atag[i];
       b[1] = atom->type[i];
       for (int d = 0; d < 3; d++) {
@@ -666,13 +668,14 @@ void FixNVEHardsphere::gather(bool synced)
       b[12] = rmass[i];
       b[13] = lastcoll[i];
       b[14] = mask[i];
-      for (int d = 0; d < 3; d++)
-        b[15 + d] = contacts && !forces_zero ? atom->f[i][d] * force->ftm2v / rmass[i] : 0.0;
+      if (contacts)
+        for (int d = 0; d < 3; d++)
+          b[15 + d] = forces_zero ? 0.0 : atom->f[i][d] * force->ftm2v / rmass[i];
     }
     const int nprocs = comm->nprocs;
     counts.resize(nprocs);
     displs.resize(nprocs);
-    int nsend = NPACK * nmine;
+    int nsend = NP * nmine;
     MPI_Allgather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
     int ntot = 0;
     for (int p = 0; p < nprocs; p++) {
@@ -682,12 +685,12 @@ void FixNVEHardsphere::gather(bool synced)
     recvbuf.resize(ntot);
     MPI_Allgatherv(sendbuf.data(), nsend, MPI_DOUBLE, recvbuf.data(), counts.data(), displs.data(),
                    MPI_DOUBLE, world);
-    n = ntot / NPACK;
-    mystart = displs[comm->me] / NPACK;
+    n = ntot / NP;
+    mystart = displs[comm->me] / NP;
   }
   // the atom ID of the k-th atom in the packed order
   auto tag_of = [&](int k) {
-    return one ? atag[mine[k]] : (tagint) recvbuf[(size_t) NPACK * k];
+    return one ? atag[mine[k]] : (tagint) recvbuf[(size_t) NP * k];
   };
 
   // order by atom ID (the last step's order is usually still right: atoms move between ranks
@@ -751,7 +754,7 @@ void FixNVEHardsphere::gather(bool synced)
       const int k = order[s];
       const bool own = k >= mystart && k < myend;
       if (own) slot_of[k - mystart] = s;
-      const double *b = &recvbuf[(size_t) NPACK * k];
+      const double *b = &recvbuf[(size_t) NP * k];
       if (etag[s] != (tagint) b[0]) {
         etag[s] = (tagint) b[0];
         fresh = true;
@@ -1561,6 +1564,12 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   }
 }
 
+// (the accelerations travel only when the contact solve reads them)
+int FixNVEHardsphere::npack() const
+{
+  return contacts ? NPACK_CONTACT : NPACK;
+}
+
 // The enduring-contact solve needs the half kick that follows the step: the accelerations by
 // the forces of other styles (and by gravity in linear drift mode), per engine sphere.
 void FixNVEHardsphere::fill_accel()
@@ -1581,7 +1590,7 @@ void FixNVEHardsphere::fill_accel()
         const int i = atom_of_slot[s];
         for (int d = 0; d < 3; d++) a[d] = atom->f[i][d] * force->ftm2v / atom->rmass[i];
       } else {
-        const double *b = &recvbuf[(size_t) NPACK * order[s]];
+        const double *b = &recvbuf[(size_t) NPACK_CONTACT * order[s]];
         for (int d = 0; d < 3; d++) a[d] = b[15 + d];
       }
     }

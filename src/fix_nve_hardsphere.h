@@ -87,6 +87,7 @@ class FixNVEHardsphere : public Fix {
   double captures_total;
   bool contact_warned;    // a group did not converge in this run (warned once)
   void fill_accel();
+  int npack() const;         // doubles per atom in the replicated gather over the ranks
   double **contact_local;    // per enduring contact (rank 0): atoms, wall, forces, normal
   int contact_local_max;
   void fill_contact_local();

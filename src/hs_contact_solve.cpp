@@ -71,11 +71,8 @@ static void set_impulse(std::vector<ContactBody> &bodies, ContactPoint &c, doubl
   apply_contact_impulse(bodies, c, dP);
 }
 
-// One Gauss-Seidel update of contact c towards the proximal problem about the impulse P0
-// (weight rho times the contact's own inverse mass: rho = 0 is plain PGS); returns the largest
-// change of its velocity.
-static double update(std::vector<ContactBody> &bodies, ContactPoint &c, const double *P0,
-                     double rho, double T)
+// One Gauss-Seidel update of contact c; returns the largest change of its velocity.
+static double update(std::vector<ContactBody> &bodies, ContactPoint &c, double T)
 {
   const ContactBody *A = c.a >= 0 ? &bodies[c.a] : nullptr;
   const ContactBody *B = c.b >= 0 ? &bodies[c.b] : nullptr;
@@ -88,9 +85,7 @@ static double update(std::vector<ContactBody> &bodies, ContactPoint &c, const do
   const double pn_old = dot3(c.P, c.n);
   double pt_old[3];
   for (int d = 0; d < 3; d++) pt_old[d] = c.P[d] - pn_old * c.n[d];
-  const double pn0 = dot3(P0, c.n);
-  const double pn =
-      std::max(0.0, pn_old - (un + c.gap / T + rho * kn * (pn_old - pn0)) / (kn * (1.0 + rho)));
+  const double pn = std::max(0.0, pn_old - (un + c.gap / T) / kn);
   double pt[3] = {0.0, 0.0, 0.0};
   double change = std::fabs(pn - pn_old) * kn;
   if (c.rough) {
@@ -98,10 +93,7 @@ static double update(std::vector<ContactBody> &bodies, ContactPoint &c, const do
     // the tangential relative velocity (a normal impulse does not change it for spheres)
     double ut[3];
     for (int d = 0; d < 3; d++) ut[d] = u[d] - un * c.n[d];
-    for (int d = 0; d < 3; d++) {
-      const double p0 = P0[d] - pn0 * c.n[d];
-      pt[d] = pt_old[d] - (ut[d] + rho * kt * (pt_old[d] - p0)) / (kt * (1.0 + rho));
-    }
+    for (int d = 0; d < 3; d++) pt[d] = pt_old[d] - ut[d] / kt;
     cap_tangential(pt, c.mu * pn);
     double dpt[3] = {pt[0] - pt_old[0], pt[1] - pt_old[1], pt[2] - pt_old[2]};
     change = std::max(change, std::sqrt(dot3(dpt, dpt)) * kt);
@@ -254,8 +246,7 @@ static int subspace_step(std::vector<ContactBody> &bodies, std::vector<ContactPo
 
 ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
                                   std::vector<ContactPoint> &contacts,
-                                  const std::vector<int> &order, double T, double tol, int maxiter,
-                                  double rho_)
+                                  const std::vector<int> &order, double T, double tol, int maxiter)
 {
   ContactSolveResult r;
   if (order.empty()) return r;
@@ -271,40 +262,35 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
   }
   const int m = static_cast<int>(order.size());
   r.converged = false;
-  // proximal point iterations (each a strictly convex problem about the last one's impulses,
-  // solved by PGS): where the impulses are not unique (a hyperstatic group such as a wedge,
-  // whose redundant contact loops carry any self-balanced load) they keep the part the contact
-  // laws do not fix at that of the warm start, so that a group solved from rest carries the
-  // loads of equally compliant contacts (the least impulses), not those of the sweeps' order
+  // a sweep that changes nothing is accepted at once while the impulses are still those the
+  // last run of sweeps started from (the warm start); otherwise one more sweep confirms it
   std::vector<double> P0(3 * static_cast<size_t>(m));
-  auto anchor = [&]() {
+  auto snapshot = [&]() {
     for (int q = 0; q < m; q++) copy3(contacts[order[q]].P, &P0[3 * q]);
   };
-  anchor();
-  int inner = 0, every = SUBSPACE_EVERY;
+  snapshot();
+  int run = 0, every = SUBSPACE_EVERY;
   for (int it = 0; it < maxiter; it++) {
     double change = 0.0;
     if (it % 2 == 0)
-      for (int q = 0; q < m; q++)
-        change = std::max(change, update(bodies, contacts[order[q]], &P0[3 * q], rho_, T));
+      for (int q = 0; q < m; q++) change = std::max(change, update(bodies, contacts[order[q]], T));
     else
       for (int q = m - 1; q >= 0; q--)
-        change = std::max(change, update(bodies, contacts[order[q]], &P0[3 * q], rho_, T));
+        change = std::max(change, update(bodies, contacts[order[q]], T));
     r.iterations = it + 1;
     r.residual = change;
-    inner++;
+    run++;
     if (change > tol) {
-      // plain PGS that has not converged in a few sweeps: a conjugate-gradient step on the
-      // contacts' active parts (Gauss-Seidel needs about n^2 sweeps to carry a load through
-      // n layers, CG about n iterations)
-      if (rho_ == 0.0 && inner % every == 0) {
+      // not converged in a few sweeps: a conjugate-gradient step on the contacts' active parts
+      // (Gauss-Seidel needs about n^2 sweeps to carry a load through n layers, CG about n
+      // iterations)
+      if (run % every == 0) {
         const int k = subspace_step(bodies, contacts, order, T, tol);
         r.iterations += std::abs(k);
         if (k < 0) every *= 2;    // (a step that did not help: the next one later)
       }
       continue;
     }
-    // the proximal problem is solved: so is the contact problem when its impulses stayed
     double moved = 0.0;
     for (int q = 0; q < m; q++) {
       const ContactPoint &c = contacts[order[q]];
@@ -312,12 +298,12 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
       double dp[3] = {c.P[0] - P0[3 * q], c.P[1] - P0[3 * q + 1], c.P[2] - P0[3 * q + 2]};
       moved = std::max(moved, 3.5 * kn * std::sqrt(dot3(dp, dp)));
     }
-    if ((moved <= tol || inner == 1) && change <= tol) {
+    if (moved <= tol || run == 1) {
       r.converged = true;
       break;
     }
-    anchor();
-    inner = 0;
+    snapshot();
+    run = 0;
   }
   return r;
 }

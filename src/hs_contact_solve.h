@@ -63,8 +63,7 @@ void contact_velocity(const std::vector<ContactBody> &bodies, const ContactPoint
 // after maxiter sweeps.
 ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
                                   std::vector<ContactPoint> &contacts,
-                                  const std::vector<int> &order, double T, double tol, int maxiter,
-                                  double rho = 0.0);
+                                  const std::vector<int> &order, double T, double tol, int maxiter);
 
 // Apply impulse P to the bodies of contact c (P on b, -P on a), changing their velocities.
 void apply_contact_impulse(std::vector<ContactBody> &bodies, const ContactPoint &c,

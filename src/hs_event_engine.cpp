@@ -1429,6 +1429,22 @@ bool EventEngine::count_hit(const CKey &k)
   return ++hits_[k] >= params_.capture;
 }
 
+// Sphere i's contact with sub-surface 'which' of source s (position x at step time t, the step
+// ending h later), found within tol radii; false when the source gives none there.
+bool EventEngine::source_point(int i, int s, int which, double t, double h, const double *x,
+                               double tol, SourcePoint &out) const
+{
+  SourcePoint pts[8];
+  const int np =
+      sources_[s]->contact_points(i, epoch_ + t, h, x, radius[i], tol * radius[i], pts, 8);
+  for (int k = 0; k < np; k++)
+    if (pts[k].which == which) {
+      out = pts[k];
+      return true;
+    }
+  return false;
+}
+
 // Sphere i collided again and again with a flat still or moving surface in this step: it is set
 // to leave it at the speed with which gravity brings it back to zero gap exactly at the step's
 // end, the contact is held until then and endures from the next step on.
@@ -1436,13 +1452,9 @@ void EventEngine::capture_source(int i, int s, int which, double t, StepStats &s
 {
   const double rem = tend_step_ - t;
   if (!(rem > 0.0)) return;
-  SourcePoint pts[8];
-  const int np = sources_[s]->contact_points(i, epoch_ + t, rem, sp_[i].x, radius[i],
-                                             1e-3 * radius[i], pts, 8);
-  const SourcePoint *p = nullptr;
-  for (int k = 0; k < np; k++)
-    if (pts[k].which == which) p = &pts[k];
-  if (!p) return;
+  SourcePoint pt;
+  if (!source_point(i, s, which, t, rem, sp_[i].x, 1e-3, pt)) return;
+  const SourcePoint *p = &pt;
   double *v = sp_[i].v;
   const double press = std::max(0.0, dot3(g_, p->n));
   const double target = 0.5 * press * rem;
@@ -1495,9 +1507,10 @@ static double solve_gap(double gap, double r)
 // them held in a group by the solve: the impact is resolved at once over the group near it
 // (Moreau's impact law: the event's contact rebounds with e_n, the group's contacts are kept
 // from closing before the step's end, walls under gravity included) instead of as a sequence
-// of binary collisions, which at zero gaps would not end. The spheres up to IMPACT_DEPTH
-// contacts from the event move, those one contact further are held fixed. en < 0: the
-// source's own. Returns false where the source cannot take part (the event is then a
+// of binary collisions, which at zero gaps would not end. Every sphere connected to the event
+// by touching spheres takes part (a region cut short either loads fixed spheres it cannot
+// move, or, left free at its edge, hands the event on to the next region at the same instant
+// without end). en < 0: the source's own. Returns false where the source cannot take part (the event is then a
 // collision).
 bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, double t, double en,
                                StepStats &st)
@@ -1508,30 +1521,21 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   // the incoming wall contact first (a source that cannot give one leaves the event alone)
   SourcePoint in;
   if (b < 0) {
-    SourcePoint pts[8];
     double xa[3], va[3];
     state_at(a, t, xa, va);
-    const int np =
-        sources_[s]->contact_points(a, epoch_ + t, h, xa, radius[a], wtol * radius[a], pts, 8);
-    bool found = false;
-    for (int k = 0; k < np; k++)
-      if (pts[k].which == which) {
-        in = pts[k];
-        found = true;
-      }
-    if (!found) return false;
+    if (!source_point(a, s, which, t, h, xa, wtol, in)) return false;
     if (en < 0.0) en = in.en;
   }
-  // the spheres near the event, by the contacts held
-  if (depth_.size() < static_cast<size_t>(n)) depth_.assign(n, -1);
+  // the spheres connected to the event
+  if (in_set_.size() < static_cast<size_t>(n)) in_set_.assign(n, 0);
   std::vector<int> set;
-  auto visit = [&](int i, int d) {
-    if (depth_[i] >= 0) return;
-    depth_[i] = d;
+  auto visit = [&](int i) {
+    if (in_set_[i]) return;
     set.push_back(i);
+    in_set_[i] = static_cast<int>(set.size());    // its body, from 1
   };
-  visit(a, 0);
-  if (b >= 0) visit(b, 0);
+  visit(a);
+  if (b >= 0) visit(b);
   // (every sphere touching a moving one within wtol of its radius, held or not)
   struct Touch {
     int i, j;
@@ -1545,8 +1549,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     for (const Neighbour &e : nb_[i]) {
       const int j = e.j;
       if (b >= 0 && ((i == a && j == b && e.img == img) || (i == b && j == a))) continue;
-      if (depth_[j] >= 0 && !first(i, j)) continue;                // once per pair
-      if (depth_[j] < 0 && depth_[i] >= IMPACT_DEPTH) continue;    // the region ends here
+      if (in_set_[j] && !first(i, j)) continue;    // once per pair
       double xj[3], vj[3], off[3];
       state_at(j, t, xj, vj);
       offset(e.img, off);
@@ -1554,7 +1557,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
       for (int d = 0; d < 3; d++) dx[d] = xj[d] + off[d] - xi[d];
       const double gap = std::sqrt(dot3(dx, dx)) - radius[i] - radius[j];
       if (gap > wtol * std::min(radius[i], radius[j])) continue;
-      visit(j, depth_[i] + 1);
+      visit(j);
       touching.push_back({i, j, e.img});
     }
   }
@@ -1572,9 +1575,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     vscale = std::max(vscale, std::sqrt(dot3(B.v, B.v)));
   }
   auto body = [&](int i) {
-    for (int q = 0; q < nb; q++)
-      if (set[q] == i) return q;
-    return -1;
+    return in_set_[i] - 1;
   };
   std::vector<ContactPoint> cps;
   std::vector<int> csrc, cwhich;    // per contact: the source (-1: a pair) and its sub-surface
@@ -1622,13 +1623,11 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   else
     wall_contact(a, in, s);
   // (or more: no closer than its gap allows by the step's end, which under gravity on a wall
-  // is the held contact's rule; the contact is then held for the rest of the step)
-  bool hold_in = false;
+  // is the held contacts' rule)
   {
     double u[3];
     contact_velocity(bodies, cps[0], u);
     const double rebound = -en * std::max(0.0, -dot3(u, cps[0].n)) * h;
-    hold_in = cps[0].gap <= rebound;
     cps[0].gap = std::min(cps[0].gap, rebound);
   }
   // the other contacts of the moving spheres: with the spheres and the walls they touch
@@ -1646,8 +1645,8 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   std::vector<int> order(cps.size());
   for (size_t k = 0; k < cps.size(); k++) order[k] = static_cast<int>(k);
   const std::vector<ContactBody> before = bodies;
-  const ContactSolveResult r = solve_contacts(bodies, cps, order, h, params_.contact_tol * vscale,
-                                              params_.contact_iter, 0.0);
+  const ContactSolveResult r =
+      solve_contacts(bodies, cps, order, h, params_.contact_tol * vscale, params_.contact_iter);
   st.contact_sweeps = std::max(st.contact_sweeps, r.iterations);
   st.contact_residual = std::max(st.contact_residual, r.residual);
   if (!r.converged) {
@@ -1699,7 +1698,6 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   // every contact of the solve now keeps its gap open until the step's end (pairs move apart
   // along straight lines, a sphere leaves a plane at least as fast as gravity brings it back
   // by then): they are held for the rest of the step
-  (void) hold_in;
   // (the region's spheres' other contacts held so far, with spheres outside it or grown apart,
   // are collisions again)
   for (int i : set) release(i);
@@ -1717,7 +1715,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   }
   // the moved spheres predicted again
   const std::vector<int> moved = set;
-  for (int i : set) depth_[i] = -1;
+  for (int i : set) in_set_[i] = 0;
   for (int i : moved) predict_shell(i, t);
   for (int i : moved) {
     for (int q = 0; q < ns_; q++) predict_source(i, q, t);

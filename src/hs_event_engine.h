@@ -610,9 +610,10 @@ class EventEngine {
   void contact_phase(double t, StepStats &st);
   bool count_hit(const CKey &k);    // counts a collision; true when it is to be captured
   void capture_source(int i, int s, int which, double t, StepStats &st);
+  bool source_point(int i, int s, int which, double t, double h, const double *x, double tol,
+                    SourcePoint &out) const;
   // an event of a sphere held in a group: the impact resolved over the group near it
-  static constexpr int IMPACT_DEPTH = 1 << 30;    // contacts from the event to the spheres it moves
-  std::vector<int> depth_;
+  std::vector<int> in_set_;    // group_impact(): each sphere's body there, from 1 (0: none)
   bool group_impact(int a, int b, int64_t img, int s, int which, double t, double en,
                     StepStats &st);
   void predict_source(int i, int s, double t, bool may_defer = false);

@@ -52,6 +52,15 @@ class ContactTest : public LAMMPSFixture {
   {
     commands({"set type 1 diameter 1.0", "set type 1 mass 1.0", "pair_style hardsphere"});
   }
+  // a column of n unit spheres standing exactly on z = 0, in a box with room above
+  void column(int n)
+  {
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
+              "create_box 1 b"});
+    for (int k = 0; k < n; k++)
+      command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
+    unit_spheres();
+  }
 };
 
 // A sphere at rest in a frictionless wedge: on two touching spheres on a floor between two side
@@ -107,11 +116,7 @@ TEST_F(ContactTest, FloorAndColumnCarryTheirWeight)
     for (int n : {1, 10}) {
       destroy();
       create();
-      commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
-                "create_box 1 b"});
-      for (int k = 0; k < n; k++)
-        command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
-      unit_spheres();
+      column(n);
       commands({"pair_coeff 1 1 0.5 1.0", "fix hs all nve/hardsphere contact yes " + form});
       if (form.empty()) command("fix g all gravity 1.0 vector 0 0 -1");
       commands(
@@ -254,15 +259,8 @@ namespace {
 TEST_F(ContactTest, RestartKeepsTheWarmStart)
 {
   const std::string file = "hs_contact_restart.bin";
-  auto setup = [&]() {
-    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
-              "create_box 1 b"});
-    for (int k = 0; k < 10; k++)
-      command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
-    unit_spheres();
-    commands({"pair_coeff 1 1 0.5 1.0"});
-  };
-  setup();
+  column(10);
+  command("pair_coeff 1 1 0.5 1.0");
   commands({"fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
             "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01", "run 1"});
   EXPECT_GT(fixvec("hs", 16), 1.0);    // from zero
@@ -323,11 +321,7 @@ TEST_F(ContactTest, VirialAndUnconvergedSolve)
   for (int iter : {1000, 1}) {
     destroy();
     create();
-    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
-              "create_box 1 b"});
-    for (int k = 0; k < 10; k++)
-      command(fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 + k));
-    unit_spheres();
+    column(10);
     const std::string logfile = "contact_iter_" + std::to_string(nprocs()) + ".log";
     commands(
         {"pair_coeff 1 1 0.5 1.0",
