@@ -109,36 +109,40 @@ static double update(std::vector<ContactBody> &bodies, ContactPoint &c, double T
 // product applies impulses to bodies at rest and reads the contact velocities), and the
 // result projected back onto the cones. Returns the CG iterations spent.
 static constexpr int SUBSPACE_EVERY = 8;
-static constexpr int SUBSPACE_MAX_CG = 100;
+static constexpr int SUBSPACE_MAX_CG = 30;
 
-// The natural residual of the contact laws (velocity units): how far one exact update of each
-// contact would move it, the largest over the contacts.
+// The natural residual of contact c's laws (velocity units): how far one exact update of the
+// contact would move its velocity.
+static double contact_residual(const std::vector<ContactBody> &bodies, const ContactPoint &c,
+                               double T)
+{
+  const double kn = (c.a >= 0 ? bodies[c.a].invm : 0.0) + (c.b >= 0 ? bodies[c.b].invm : 0.0);
+  if (!(kn > 0.0)) return 0.0;
+  double u[3];
+  contact_velocity(bodies, c, u);
+  const double un = dot3(u, c.n), pn = dot3(c.P, c.n);
+  const double pn1 = std::max(0.0, pn - (un + c.gap / T) / kn);
+  double worst = std::fabs(pn1 - pn) * kn;
+  if (!c.rough) return worst;
+  const double kt = kn + (c.a >= 0 ? c.ra * c.ra * bodies[c.a].invI : 0.0) +
+      (c.b >= 0 ? c.rb * c.rb * bodies[c.b].invI : 0.0);
+  double pt[3], q[3];
+  for (int d = 0; d < 3; d++) {
+    pt[d] = c.P[d] - pn * c.n[d];
+    q[d] = pt[d] - (u[d] - un * c.n[d]) / kt;
+  }
+  cap_tangential(q, c.mu * pn1);
+  double dq[3] = {q[0] - pt[0], q[1] - pt[1], q[2] - pt[2]};
+  return std::max(worst, std::sqrt(dot3(dq, dq)) * kt);
+}
+
+// The largest natural residual over the contacts.
 static double natural_residual(const std::vector<ContactBody> &bodies,
                                const std::vector<ContactPoint> &contacts,
                                const std::vector<int> &order, double T)
 {
   double worst = 0.0;
-  for (int k : order) {
-    const ContactPoint &c = contacts[k];
-    const double kn = (c.a >= 0 ? bodies[c.a].invm : 0.0) + (c.b >= 0 ? bodies[c.b].invm : 0.0);
-    if (!(kn > 0.0)) continue;
-    double u[3];
-    contact_velocity(bodies, c, u);
-    const double un = dot3(u, c.n), pn = dot3(c.P, c.n);
-    const double pn1 = std::max(0.0, pn - (un + c.gap / T) / kn);
-    worst = std::max(worst, std::fabs(pn1 - pn) * kn);
-    if (!c.rough) continue;
-    const double kt = kn + (c.a >= 0 ? c.ra * c.ra * bodies[c.a].invI : 0.0) +
-        (c.b >= 0 ? c.rb * c.rb * bodies[c.b].invI : 0.0);
-    double pt[3], q[3];
-    for (int d = 0; d < 3; d++) {
-      pt[d] = c.P[d] - pn * c.n[d];
-      q[d] = pt[d] - (u[d] - un * c.n[d]) / kt;
-    }
-    cap_tangential(q, c.mu * pn1);
-    double dq[3] = {q[0] - pt[0], q[1] - pt[1], q[2] - pt[2]};
-    worst = std::max(worst, std::sqrt(dot3(dq, dq)) * kt);
-  }
+  for (int k : order) worst = std::max(worst, contact_residual(bodies, contacts[k], T));
   return worst;
 }
 
@@ -155,6 +159,12 @@ static int subspace_step(std::vector<ContactBody> &bodies, std::vector<ContactPo
     for (int d = 0; d < 3; d++) pt[d] = c.P[d] - pn * c.n[d];
     tact[q] = c.rough && pn > 0.0 && std::sqrt(dot3(pt, pt)) < c.mu * pn * (1.0 - 1e-12);
   }
+  // (a sliding contact's tangential impulse follows its normal one, which the step's linear
+  // system leaves out: with one, the step comes back rejected; measured on a settling bed of
+  // 184 spheres, 306 contacts, a third of them sliding: every step rejected, 2688 sweeps with
+  // them, 1988 without)
+  for (int q = 0; q < m; q++)
+    if (contacts[order[q]].rough && nact[q] && !tact[q]) return 0;
   auto project = [&](int q, const double *y, double *out) {
     const double *n = contacts[order[q]].n;
     const double yn = dot3(y, n);
@@ -261,50 +271,117 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
     set_impulse(bodies, c, pn, pt);
   }
   const int m = static_cast<int>(order.size());
-  r.converged = false;
-  // a sweep that changes nothing is accepted at once while the impulses are still those the
-  // last run of sweeps started from (the warm start); otherwise one more sweep confirms it
-  std::vector<double> P0(3 * static_cast<size_t>(m));
-  auto snapshot = [&]() {
-    for (int q = 0; q < m; q++) copy3(contacts[order[q]].P, &P0[3 * q]);
-  };
-  snapshot();
-  int run = 0, every = SUBSPACE_EVERY;
-  for (int it = 0; it < maxiter; it++) {
-    double change = 0.0;
-    if (it % 2 == 0)
-      for (int q = 0; q < m; q++) change = std::max(change, update(bodies, contacts[order[q]], T));
-    else
-      for (int q = m - 1; q >= 0; q--)
-        change = std::max(change, update(bodies, contacts[order[q]], T));
-    r.iterations = it + 1;
-    r.residual = change;
-    run++;
-    if (change > tol) {
-      // not converged in a few sweeps: a conjugate-gradient step on the contacts' active parts
-      // (Gauss-Seidel needs about n^2 sweeps to carry a load through n layers, CG about n
-      // iterations)
-      if (run % every == 0) {
-        const int k = subspace_step(bodies, contacts, order, T, tol);
-        r.iterations += std::abs(k);
-        if (k < 0) every *= 2;    // (a step that did not help: the next one later)
-      }
-      continue;
-    }
-    double moved = 0.0;
+  // each body's contacts (positions in order), for the work list
+  const int nb = static_cast<int>(bodies.size());
+  std::vector<int> start(nb + 1, 0), of(2 * static_cast<size_t>(m));
+  for (int q = 0; q < m; q++) {
+    const ContactPoint &c = contacts[order[q]];
+    if (c.a >= 0) start[c.a + 1]++;
+    if (c.b >= 0) start[c.b + 1]++;
+  }
+  for (int b = 0; b < nb; b++) start[b + 1] += start[b];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
     for (int q = 0; q < m; q++) {
       const ContactPoint &c = contacts[order[q]];
-      const double kn = (c.a >= 0 ? bodies[c.a].invm : 0.0) + (c.b >= 0 ? bodies[c.b].invm : 0.0);
-      double dp[3] = {c.P[0] - P0[3 * q], c.P[1] - P0[3 * q + 1], c.P[2] - P0[3 * q + 2]};
-      moved = std::max(moved, 3.5 * kn * std::sqrt(dot3(dp, dp)));
+      if (c.a >= 0) of[fill[c.a]++] = q;
+      if (c.b >= 0) of[fill[c.b]++] = q;
     }
-    if (moved <= tol || run == 1) {
-      r.converged = true;
-      break;
-    }
-    snapshot();
-    run = 0;
   }
+  // Gauss-Seidel sweeps, forwards and backwards in turn, over the contacts out of balance only:
+  // a contact is marked when its laws are not met, and an update that moves a contact's
+  // velocity by more than tol marks its bodies' other contacts (one later in the sweep's
+  // direction is updated in the same sweep, as in a full sweep). Solved from zero, every
+  // contact is marked and the sweeps are full ones: the order given (top down) carries the
+  // weight down and the floor's answer back up without overshoot (a hyperstatic group keeps
+  // its least impulses). Where only part of a group changed (an impact, a step after one at
+  // rest) only that part is worked on.
+  const int nw = (m + 63) / 64;
+  std::vector<unsigned long long> marked(nw, 0ULL);
+  int nmarked = 0;
+  auto mark = [&](int q) {
+    unsigned long long &word = marked[q >> 6];
+    const unsigned long long bit = 1ULL << (q & 63);
+    if (!(word & bit)) {
+      word |= bit;
+      nmarked++;
+    }
+  };
+  auto next_marked = [&](int q) {    // the first marked at or after q, or -1
+    if (q >= m) return -1;
+    int k = q >> 6;
+    unsigned long long word = marked[k] & (~0ULL << (q & 63));
+    while (!word) {
+      if (++k >= nw) return -1;
+      word = marked[k];
+    }
+    return (k << 6) + __builtin_ctzll(word);
+  };
+  auto prev_marked = [&](int q) {    // the last marked at or before q, or -1
+    if (q < 0) return -1;
+    int k = q >> 6;
+    const int sh = 63 - (q & 63);
+    unsigned long long word = marked[k] & (~0ULL >> sh);
+    while (!word) {
+      if (--k < 0) return -1;
+      word = marked[k];
+    }
+    return (k << 6) + 63 - __builtin_clzll(word);
+  };
+  auto seed = [&]() {    // the contacts out of balance; returns the largest residual
+    double worst = 0.0;
+    for (int q = 0; q < m; q++) {
+      const double res = contact_residual(bodies, contacts[order[q]], T);
+      worst = std::max(worst, res);
+      if (res > tol) mark(q);
+    }
+    return worst;
+  };
+  const long long budget = static_cast<long long>(maxiter) * m;
+  long long since = 0;    // updates since the last subspace step
+  long long every = static_cast<long long>(SUBSPACE_EVERY) * m;
+  r.residual = seed();
+  r.converged = false;
+  bool forward = true;
+  while (r.updates < budget) {
+    if (nmarked == 0) {
+      // nothing marked: every update since moved its contact by at most tol, which may have
+      // added up; confirmed by the residuals themselves
+      r.residual = seed();
+      if (nmarked == 0) {
+        r.converged = true;
+        break;
+      }
+    }
+    for (int q = forward ? next_marked(0) : prev_marked(m - 1); q >= 0 && r.updates < budget;
+         q = forward ? next_marked(q + 1) : prev_marked(q - 1)) {
+      marked[q >> 6] &= ~(1ULL << (q & 63));
+      nmarked--;
+      ContactPoint &c = contacts[order[q]];
+      const double change = update(bodies, c, T);
+      r.updates++;
+      since++;
+      if (change > tol)
+        for (int b : {c.a, c.b})
+          if (b >= 0)
+            for (int k = start[b]; k < start[b + 1]; k++)
+              if (of[k] != q) mark(of[k]);
+    }
+    forward = !forward;
+    // slow to converge: a conjugate-gradient step on the contacts' active parts (Gauss-Seidel
+    // needs about n^2 sweeps to carry a load through n layers, CG about n iterations)
+    if (since >= every && nmarked > 0) {
+      since = 0;
+      const int k = subspace_step(bodies, contacts, order, T, tol);
+      r.updates += static_cast<long long>(std::abs(k)) * m;
+      if (k < 0)
+        every *= 2;    // (a step that did not help: the next one later)
+      else if (k > 0)
+        seed();    // (everything may have moved)
+    }
+  }
+  if (!r.converged) r.residual = natural_residual(bodies, contacts, order, T);
+  r.iterations = static_cast<int>(std::min<long long>((r.updates + m - 1) / m, 2000000000LL));
   return r;
 }
 

@@ -18,8 +18,9 @@
 //
 // Method: projected Gauss-Seidel over the contacts of each connected group, in the order given
 // (the caller sorts them by atom IDs, so that the result depends neither on atom order nor on
-// rank count), sweeping forwards and backwards in turn, warm-started from the impulses passed
-// in, until no sweep changes any contact velocity by more than tol. For spheres the normal
+// rank count), sweeping forwards and backwards in turn over the contacts out of balance only,
+// warm-started from the impulses passed in, until no contact's natural residual (the change one
+// exact update would make to its velocity) exceeds tol. For spheres the normal
 // and tangential parts of a contact decouple (the Delassus block is diagonal: k_n = 1/m_a +
 // 1/m_b, k_t = k_n + R_a^2/I_a + R_b^2/I_b), so each contact update is exact for that contact.
 
@@ -49,8 +50,9 @@ struct ContactPoint {
 };
 
 struct ContactSolveResult {
-  int iterations = 0;       // sweeps
-  double residual = 0.0;    // largest change of a contact velocity in the last sweep
+  int iterations = 0;       // sweep equivalents: contact updates over the number of contacts
+  long long updates = 0;    // contact updates
+  double residual = 0.0;    // the natural residual at the end (velocity units)
   bool converged = true;
 };
 
@@ -59,8 +61,8 @@ void contact_velocity(const std::vector<ContactBody> &bodies, const ContactPoint
 
 // Solve the contacts listed in 'order' (indices into contacts; one connected group or any
 // union of groups) over a step of length T. Bodies' velocities and contacts' impulses are
-// updated in place. Stops when a sweep changes no contact velocity by more than tol, or
-// after maxiter sweeps.
+// updated in place. Stops when no contact's natural residual exceeds tol, or after maxiter
+// sweeps' worth of contact updates (maxiter times the number of contacts).
 ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
                                   std::vector<ContactPoint> &contacts,
                                   const std::vector<int> &order, double T, double tol, int maxiter);

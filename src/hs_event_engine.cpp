@@ -1549,7 +1549,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     for (const Neighbour &e : nb_[i]) {
       const int j = e.j;
       if (b >= 0 && ((i == a && j == b && e.img == img) || (i == b && j == a))) continue;
-      if (in_set_[j] && !first(i, j)) continue;    // once per pair
+      if (in_set_[j] && in_set_[j] - 1 < static_cast<int>(q)) continue;    // (taken from j)
       double xj[3], vj[3], off[3];
       state_at(j, t, xj, vj);
       offset(e.img, off);

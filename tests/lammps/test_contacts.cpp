@@ -209,8 +209,11 @@ namespace {
 // 36 spheres poured into a box with a rough floor and smooth side walls, without any guard
 // (tc 0): they come to rest held by the solve. At rest no event happens, the floor carries the
 // weight, no sphere sinks into the floor or overlaps another by more than 1e-9 D, the potential
-// energy stays put, each step needs at most two sweeps, and the energy balance (kinetic,
-// rotational, potential and dissipated) holds to round-off throughout.
+// energy stays put, each step's solve converges well within contact_iter (at rest the warm
+// start leaves only the contacts near a sphere that still rolls or spins to work on: 1 to 5
+// sweeps' worth of updates per step on one rank, 45 on four, whose atom IDs, and so bed, differ),
+// and the energy balance (kinetic, rotational, potential and dissipated) holds to round-off
+// throughout.
 TEST_F(ContactTest, PourComesToRest)
 {
   commands({"units lj", "atom_style sphere", "boundary f f f", "region b block 0 4.3 0 4.3 -1 20",
@@ -236,7 +239,7 @@ TEST_F(ContactTest, PourComesToRest)
   command("run 200");
   EXPECT_EQ(fixvec("hs", 2) + fixvec("hs", 4), events);
   EXPECT_NEAR(-fixvec("floor", 5), 36.0, 1e-6);
-  EXPECT_LE(fixvec("hs", 16), 2.0);
+  EXPECT_LE(fixvec("hs", 16), 100.0);
   // (what moves still rolls or spins freely on the floor: rigid spheres with Coulomb point
   // contacts have no rolling or twisting resistance)
   EXPECT_LT(value("ke") / 36.0, 1e-6);
@@ -254,8 +257,8 @@ TEST_F(ContactTest, PourComesToRest)
 namespace {
 
 // The restart file keeps the solve's warm start: a column of 10 continued from a file starts
-// with its impulses and needs one sweep in its first step (from zero: a dozen), and carries the
-// same floor force.
+// with its impulses and has nothing to update in its first step (from zero: a dozen sweeps), and
+// carries the same floor force.
 TEST_F(ContactTest, RestartKeepsTheWarmStart)
 {
   const std::string file = "hs_contact_restart.bin";
@@ -267,13 +270,13 @@ TEST_F(ContactTest, RestartKeepsTheWarmStart)
   command("run 100");
   command("write_restart " + file);
   command("run 1");
-  EXPECT_EQ(fixvec("hs", 16), 1.0);
+  EXPECT_EQ(fixvec("hs", 16), 0.0);
   destroy();
   create();
   commands({"read_restart " + file, "pair_style hardsphere", "pair_coeff 1 1 0.5 1.0",
             "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
             "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1", "timestep 0.01", "run 1"});
-  EXPECT_EQ(fixvec("hs", 16), 1.0);
+  EXPECT_EQ(fixvec("hs", 16), 0.0);
   EXPECT_NEAR(-fixvec("floor", 5), 10.0, 1e-9);
   if (lmp->comm->me == 0) std::remove(file.c_str());
 }

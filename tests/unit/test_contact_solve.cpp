@@ -55,10 +55,10 @@ TEST(ContactSolve, ColumnCarriesItsWeight)
     EXPECT_NEAR(-c[0].P[2] / T, n, 1e-10 * n);
     for (int k = 1; k < n; k++) EXPECT_NEAR(c[k].P[2] / T, n - k, 1e-10 * n) << n << " " << k;
     for (int k = 0; k < n; k++) EXPECT_NEAR(b[k].v[2], 0.0, 1e-13) << n << " " << k;
-    // warm-started from its own solution: one sweep
+    // warm-started from its own solution: nothing to do
     for (auto &B : b) B = falling(T);
     const auto r2 = solve_contacts(b, c, order, T, 1e-14, 1000);
-    EXPECT_EQ(r2.iterations, 1) << n;
+    EXPECT_EQ(r2.updates, 0) << n;
   }
 }
 
@@ -70,9 +70,9 @@ TEST(ContactSolve, WedgeTakesTheLeastImpulses)
 {
   const double T = 0.01, s3 = std::sqrt(3.0);
   std::vector<ContactBody> b(3, falling(T));
-  std::vector<ContactPoint> c = {contact(0, -1, -1, 0, 0), contact(0, -1, 0, 0, -1),
-                                 contact(0, 1, 1, 0, 0),   contact(0, 2, 0.5, 0, s3 / 2),
-                                 contact(1, -1, 1, 0, 0),  contact(1, -1, 0, 0, -1),
+  std::vector<ContactPoint> c = {contact(0, -1, -1, 0, 0),      contact(0, -1, 0, 0, -1),
+                                 contact(0, 1, 1, 0, 0),        contact(0, 2, 0.5, 0, s3 / 2),
+                                 contact(1, -1, 1, 0, 0),       contact(1, -1, 0, 0, -1),
                                  contact(1, 2, -0.5, 0, s3 / 2)};
   const std::vector<int> order = {3, 6, 0, 2, 4, 1, 5};
   const auto r = solve_contacts(b, c, order, T, 1e-14, 1000);
@@ -134,4 +134,32 @@ TEST(ContactSolve, GapMayCloseButNotOverlap)
   solve_contacts(b, cs, {0}, T, 1e-15, 100);
   EXPECT_EQ(cs[0].P[2], 0.0);
   EXPECT_EQ(b[0].v[2], 0.01);
+}
+
+// Work where the contacts are out of balance, not over the whole group: a row of 1000 spheres
+// resting on a floor with their weights carried (warm start), one of them then struck from
+// above; the solve touches only that sphere's contacts (a sweep over the group would update
+// all 1000 every time) and still balances it.
+TEST(ContactSolve, DisturbanceIsSolvedWhereItIs)
+{
+  const double T = 0.01;
+  const int n = 1000;
+  std::vector<ContactBody> b(n, falling(T));
+  std::vector<ContactPoint> c;
+  std::vector<int> order;
+  for (int k = 0; k < n; k++) {
+    c.push_back(contact(k, -1, 0, 0, -1));
+    c.back().P[2] = -T;    // each carries its own weight
+    order.push_back(k);
+  }
+  for (int k = 0; k + 1 < n; k++) {    // touching neighbours along x
+    c.push_back(contact(k, k + 1, 1, 0, 0));
+    order.push_back(n + k);
+  }
+  b[500].v[2] -= 0.3;    // struck
+  const auto r = solve_contacts(b, c, order, T, 1e-14, 1000);
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR(-c[500].P[2], T + 0.3, 1e-13);
+  for (int k = 0; k < n; k++) EXPECT_NEAR(b[k].v[2], 0.0, 1e-13) << k;
+  EXPECT_LT(r.updates, 50);    // (a sweep alone: 1999 updates)
 }
