@@ -1790,7 +1790,7 @@ void FixNVEHardsphere::write_restart(FILE *fp)
   // totals, the captures, and the enduring contacts of the last step with their impulses (the
   // warm start of the continued run's solve)
   if (comm->me == 0) {
-    std::vector<double> buf = {-2.0};
+    std::vector<double> buf = {-3.0};
     buf.insert(buf.end(), totals, totals + NTOTALS);
     buf.push_back(captures_total);
     const auto &rec = engine->contact_records();
@@ -1803,6 +1803,7 @@ void FixNVEHardsphere::write_restart(FILE *fp)
       buf.push_back(static_cast<double>(static_cast<uint64_t>(r.key) >> 32));
       buf.push_back(static_cast<double>(static_cast<uint64_t>(r.key) & 0xffffffffULL));
       for (double p : r.P) buf.push_back(p);
+      for (double m : r.M) buf.push_back(m);
     }
     int size = static_cast<int>(buf.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -1822,13 +1823,16 @@ void FixNVEHardsphere::restart(char *buf)
   const auto nrec = static_cast<size_t>(d[2 + NTOTALS]);
   std::vector<HardSphere::EventEngine::ContactRecord> rec(nrec);
   const double *q = d + 3 + NTOTALS;
-  for (size_t k = 0; k < nrec; k++, q += 8) {
+  const bool resist = d[0] <= -3.0;    // (version -2: no angular impulses)
+  for (size_t k = 0; k < nrec; k++, q += resist ? 11 : 8) {
     rec[k].a = static_cast<int64_t>(q[0]);
     rec[k].b = static_cast<int64_t>(q[1]);
     rec[k].which = static_cast<int>(q[2]);
     rec[k].key =
         static_cast<int64_t>(static_cast<uint64_t>(q[3]) << 32 | static_cast<uint64_t>(q[4]));
     for (int c = 0; c < 3; c++) rec[k].P[c] = q[5 + c];
+    if (resist)
+      for (int c = 0; c < 3; c++) rec[k].M[c] = q[8 + c];
   }
   engine->set_contact_memory(rec);
 }

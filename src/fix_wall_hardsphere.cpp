@@ -244,6 +244,17 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, iarg + 1, "Fix wall/hardsphere mu = {} must be >= 0 and finite",
                    wall->mu);
       iarg += 2;
+    } else if (kw == "roll" || kw == "twist") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " " + kw, error);
+      if (!utils::is_double(arg[iarg + 1]))
+        error->all(FLERR, iarg + 1,
+                   "Fix wall/hardsphere {} = {} is not a number: it must be >= 0 and finite", kw,
+                   arg[iarg + 1]);
+      const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(v >= 0.0) || !std::isfinite(v))
+        error->all(FLERR, iarg + 1, "Fix wall/hardsphere {} = {} must be >= 0 and finite", kw, v);
+      (kw == "roll" ? wall->roll : wall->twist) = v;
+      iarg += 2;
     } else if (kw == "rest") {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, cmd + " rest", error);
       wall->rest = utils::numeric(FLERR, arg[iarg + 1], false, lmp);

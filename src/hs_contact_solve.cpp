@@ -58,6 +58,63 @@ static void cap_tangential(double *pt, double cap)
   }
 }
 
+void cap_resistance(const ContactPoint &c, double pn, double *m)
+{
+  const double mn = dot3(m, c.n);
+  double mr[3];
+  for (int d = 0; d < 3; d++) mr[d] = m[d] - mn * c.n[d];
+  cap_tangential(mr, c.roll * pn);
+  const double tw = std::min(std::fabs(mn), c.twist * pn);
+  const double mt = mn < 0.0 ? -tw : tw;
+  for (int d = 0; d < 3; d++) m[d] = mr[d] + mt * c.n[d];
+}
+
+static bool resists(const ContactPoint &c)
+{
+  return c.rough && (c.roll > 0.0 || c.twist > 0.0);
+}
+
+static double inv_inertia(const std::vector<ContactBody> &bodies, const ContactPoint &c)
+{
+  return (c.a >= 0 ? bodies[c.a].invI : 0.0) + (c.b >= 0 ? bodies[c.b].invI : 0.0);
+}
+
+// the relative spin w_b - w_a of contact c
+static void relative_spin(const std::vector<ContactBody> &bodies, const ContactPoint &c, double *om)
+{
+  for (int d = 0; d < 3; d++)
+    om[d] = (c.b >= 0 ? bodies[c.b].w[d] : c.wb[d]) - (c.a >= 0 ? bodies[c.a].w[d] : 0.0);
+}
+
+// The angular impulse m that one exact update of contact c's rolling and twisting resistance
+// would give, with normal impulse pn; returns the change in velocity units (the spin change
+// times the larger lever).
+static double angular_update(const std::vector<ContactBody> &bodies, const ContactPoint &c,
+                             double pn, double *m)
+{
+  copy3(c.M, m);
+  const double ki = inv_inertia(bodies, c);
+  if (!(ki > 0.0)) return 0.0;
+  double om[3];
+  relative_spin(bodies, c, om);
+  for (int d = 0; d < 3; d++) m[d] = c.M[d] - om[d] / ki;
+  cap_resistance(c, pn, m);
+  const double dm[3] = {m[0] - c.M[0], m[1] - c.M[1], m[2] - c.M[2]};
+  return std::sqrt(dot3(dm, dm)) * ki * std::max(c.ra, c.rb);
+}
+
+// Contact c's angular impulse becomes m; the change is applied to the bodies.
+static void set_angular(std::vector<ContactBody> &bodies, ContactPoint &c, const double *m)
+{
+  double dm[3];
+  for (int d = 0; d < 3; d++) {
+    dm[d] = m[d] - c.M[d];
+    c.M[d] = m[d];
+  }
+  if (c.a >= 0) axpy3(-bodies[c.a].invI, dm, bodies[c.a].w);
+  if (c.b >= 0) axpy3(bodies[c.b].invI, dm, bodies[c.b].w);
+}
+
 // Contact c's impulse becomes pn n + pt; the change is applied to the bodies.
 static void set_impulse(std::vector<ContactBody> &bodies, ContactPoint &c, double pn,
                         const double *pt)
@@ -99,6 +156,11 @@ static double update(std::vector<ContactBody> &bodies, ContactPoint &c, double T
     change = std::max(change, std::sqrt(dot3(dpt, dpt)) * kt);
   }
   set_impulse(bodies, c, pn, pt);
+  double m[3];
+  if (resists(c)) {
+    change = std::max(change, angular_update(bodies, c, pn, m));
+    set_angular(bodies, c, m);
+  }
   return change;
 }
 
@@ -133,7 +195,10 @@ static double contact_residual(const std::vector<ContactBody> &bodies, const Con
   }
   cap_tangential(q, c.mu * pn1);
   double dq[3] = {q[0] - pt[0], q[1] - pt[1], q[2] - pt[2]};
-  return std::max(worst, std::sqrt(dot3(dq, dq)) * kt);
+  worst = std::max(worst, std::sqrt(dot3(dq, dq)) * kt);
+  double m[3];
+  if (resists(c)) worst = std::max(worst, angular_update(bodies, c, pn1, m));
+  return worst;
 }
 
 // The largest natural residual over the contacts.
@@ -163,8 +228,9 @@ static int subspace_step(std::vector<ContactBody> &bodies, std::vector<ContactPo
   // system leaves out: with one, the step comes back rejected; measured on a settling bed of
   // 184 spheres, 306 contacts, a third of them sliding: every step rejected, 2688 sweeps with
   // them, 1988 without)
+  // (nor are the angular impulses of rolling and twisting resistance in it)
   for (int q = 0; q < m; q++)
-    if (contacts[order[q]].rough && nact[q] && !tact[q]) return 0;
+    if ((contacts[order[q]].rough && nact[q] && !tact[q]) || resists(contacts[order[q]])) return 0;
   auto project = [&](int q, const double *y, double *out) {
     const double *n = contacts[order[q]].n;
     const double yn = dot3(y, n);
@@ -269,6 +335,13 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
     cap_tangential(pt, c.mu * pn);
     c.P[0] = c.P[1] = c.P[2] = 0.0;    // (not yet applied)
     set_impulse(bodies, c, pn, pt);
+    double mw[3] = {0.0, 0.0, 0.0};
+    if (resists(c)) {
+      copy3(c.M, mw);
+      cap_resistance(c, pn, mw);
+    }
+    c.M[0] = c.M[1] = c.M[2] = 0.0;
+    if (resists(c)) set_angular(bodies, c, mw);
   }
   const int m = static_cast<int>(order.size());
   // each body's contacts (positions in order), for the work list

@@ -47,6 +47,13 @@ struct ContactPoint {
   double mu = std::numeric_limits<double>::infinity();    // Coulomb (infinity: no cap)
   bool rough = false;         // tangential impulses (else a smooth contact)
   double P[3] = {0, 0, 0};    // impulse on b (-P on a): warm start in, solution out
+  // rolling and twisting resistance (rough contacts): the angular impulse M on b (-M on a)
+  // holds the relative spin w_b - w_a at zero, its part along n (twisting) up to twist P_n,
+  // its part across n (rolling) up to roll P_n; roll and twist are lengths (the coefficient
+  // times the contact's effective radius); 0: none
+  double roll = 0.0, twist = 0.0;
+  double wb[3] = {0, 0, 0};    // b < 0: the wall's angular velocity
+  double M[3] = {0, 0, 0};     // angular impulse on b (-M on a): warm start in, solution out
 };
 
 struct ContactSolveResult {
@@ -58,6 +65,10 @@ struct ContactSolveResult {
 
 // Relative velocity of b's contact point with respect to a's (u in the header's notation).
 void contact_velocity(const std::vector<ContactBody> &bodies, const ContactPoint &c, double *u);
+
+// Rolling and twisting resistance (hs_contact_solve.h, ContactPoint::roll and twist): the
+// angular impulse m, capped part by part at roll pn (across n) and twist pn (along n).
+void cap_resistance(const ContactPoint &c, double pn, double *m);
 
 // Solve the contacts listed in 'order' (indices into contacts; one connected group or any
 // union of groups) over a step of length T. Bodies' velocities and contacts' impulses are

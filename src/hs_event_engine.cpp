@@ -1731,6 +1731,7 @@ void EventEngine::set_contact_memory(const std::vector<ContactRecord> &m)
   for (const ContactRecord &r : m) {
     Memo &e = memo_[{r.a, r.b, r.key}];
     copy3(r.P, e.P);
+    copy3(r.M, e.M);
     e.captured = false;
   }
 }
@@ -1802,6 +1803,11 @@ void EventEngine::contact_phase(double t, StepStats &st)
       const int ti = type[i], tj = type[j];
       c.c.rough = params_.spin && coeffs_ && coeffs_->e_t(ti, tj) != 1.0;
       c.c.mu = coeffs_ ? coeffs_->friction(ti, tj) : INF;
+      if (c.c.rough && coeffs_) {    // (lengths: the coefficients times the effective radius)
+        const double reff = radius[i] * radius[j] / sigma;
+        c.c.roll = coeffs_->rolling(ti, tj) * reff;
+        c.c.twist = coeffs_->twisting(ti, tj) * reff;
+      }
       cand.push_back(c);
     }
     for (int s = 0; s < ns_; s++) {
@@ -1830,6 +1836,11 @@ void EventEngine::contact_phase(double t, StepStats &st)
         c.c.gap = solve_gap(p.gap, radius[i]);
         c.c.rough = params_.spin && p.rough;
         c.c.mu = p.mu;
+        if (c.c.rough) {
+          c.c.roll = p.roll * radius[i];
+          c.c.twist = p.twist * radius[i];
+          copy3(p.wwall, c.c.wb);
+        }
         cand.push_back(c);
       }
     }
@@ -1883,7 +1894,10 @@ void EventEngine::contact_phase(double t, StepStats &st)
   for (size_t k = 0; k < cand.size(); k++) {
     cps[k] = cand[k].c;
     auto it = old.find(cand[k].key);
-    if (it != old.end()) copy3(it->second.P, cps[k].P);
+    if (it != old.end()) {
+      copy3(it->second.P, cps[k].P);
+      copy3(it->second.M, cps[k].M);
+    }
     const int r = find(cps[k].a);
     if (group_of_root[r] < 0) {
       group_of_root[r] = static_cast<int>(groups.size());
@@ -1955,6 +1969,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
     const ContactPoint &cp = cps[k];
     Memo &m = memo_[c.key];
     copy3(cp.P, m.P);
+    copy3(cp.M, m.M);
     m.captured = false;
     if (c.j >= 0) {
       exclude(c.i, c.j, c.img);
@@ -1971,6 +1986,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
     r.which = c.j >= 0 ? 0 : static_cast<int>(c.img);
     r.key = c.key.c;
     copy3(cp.P, r.P);
+    copy3(cp.M, r.M);
     copy3(cp.n, r.n);
     r.gap = cand[k].gap;
     const double pn = dot3(cp.P, cp.n);

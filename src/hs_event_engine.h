@@ -68,6 +68,8 @@ struct CoeffTable {
   std::vector<unsigned char> hard;
   // Coulomb friction coefficient (Walton's model, hs_collision.h); infinity: no cap
   std::vector<double> mu;
+  // rolling and twisting resistance coefficients (enduring contacts; 0: none)
+  std::vector<double> roll, twist;
   void resize(int n)
   {
     ntypes = n;
@@ -75,7 +77,11 @@ struct CoeffTable {
     et.assign((n + 1) * (n + 1), 1.0);
     hard.assign((n + 1) * (n + 1), 1);
     mu.assign((n + 1) * (n + 1), std::numeric_limits<double>::infinity());
+    roll.assign((n + 1) * (n + 1), 0.0);
+    twist.assign((n + 1) * (n + 1), 0.0);
   }
+  double rolling(int i, int j) const { return roll[i * (ntypes + 1) + j]; }
+  double twisting(int i, int j) const { return twist[i * (ntypes + 1) + j]; }
   double e_n(int i, int j) const { return en[i * (ntypes + 1) + j]; }
   double e_t(int i, int j) const { return et[i * (ntypes + 1) + j]; }
   double friction(int i, int j) const { return mu[i * (ntypes + 1) + j]; }
@@ -163,6 +169,8 @@ struct SourcePoint {
   double mu = std::numeric_limits<double>::infinity();
   bool rough = false;    // tangential impulses
   double en = 1.0;       // normal restitution of a collision with it
+  double roll = 0.0, twist = 0.0;    // rolling and twisting resistance coefficients
+  double wwall[3] = {0, 0, 0};       // the source's angular velocity
 };
 
 struct SourceResult {
@@ -389,6 +397,7 @@ class EventEngine {
     int which;
     int64_t key = 0;    // the contact's key: the pair's packed image, or the sub-surface
     double P[3], n[3], gap;
+    double M[3] = {0, 0, 0};    // angular impulse (rolling and twisting resistance)
     bool sliding;
   };
   const std::vector<ContactRecord> &contact_records() const { return records_; }
@@ -592,6 +601,7 @@ class EventEngine {
   };
   struct Memo {
     double P[3];
+    double M[3] = {0, 0, 0};
     bool captured;
   };
   std::map<CKey, Memo> memo_;                       // enduring in the last step, or captured in it

@@ -856,6 +856,9 @@ int Wall::contact_points(int i, double t, double T, const double *x, double radi
     p.mu = mu;
     p.rough = et != 1.0;
     p.en = en;
+    p.roll = roll;
+    p.twist = twist;
+    for (int k = 0; k < 3; k++) p.wwall[k] = w.spin * w.n[k];
     np++;
   }
   return np;

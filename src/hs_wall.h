@@ -60,6 +60,7 @@ class Wall : public EventSource {
   double origin = 0.0;    // absolute time at which the motion starts
   double en = 1.0, et = 1.0;
   double mu = std::numeric_limits<double>::infinity();    // Coulomb friction (none: no cap)
+  double roll = 0.0, twist = 0.0;    // rolling and twisting resistance (enduring contacts)
   double rest = 1e-4;                                     // rest-height guard h / R
   double tol = 1e-12;          // contact tolerance of the bounded search, in sphere radii
   double behind_tol = 1e-9;    // a sphere more than this (in radii) behind a surface is reported

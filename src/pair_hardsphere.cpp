@@ -34,8 +34,8 @@ static constexpr double INF = std::numeric_limits<double>::infinity();
 /* ---------------------------------------------------------------------- */
 
 PairHardsphere::PairHardsphere(LAMMPS *lmp) :
-    Pair(lmp), e_n(nullptr), e_t(nullptr), mu(nullptr), maxrad(nullptr), maxrad_all(0.0),
-    table_(new HardSphere::CoeffTable)
+    Pair(lmp), e_n(nullptr), e_t(nullptr), mu(nullptr), roll(nullptr), twist(nullptr),
+    maxrad(nullptr), maxrad_all(0.0), table_(new HardSphere::CoeffTable)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -51,6 +51,8 @@ PairHardsphere::~PairHardsphere()
     memory->destroy(e_n);
     memory->destroy(e_t);
     memory->destroy(mu);
+    memory->destroy(roll);
+    memory->destroy(twist);
     delete[] maxrad;
   }
   delete table_;
@@ -76,8 +78,13 @@ void PairHardsphere::allocate()
   memory->create(e_n, np1, np1, "pair:e_n");
   memory->create(e_t, np1, np1, "pair:e_t");
   memory->create(mu, np1, np1, "pair:mu");
+  memory->create(roll, np1, np1, "pair:roll");
+  memory->create(twist, np1, np1, "pair:twist");
   for (int i = 0; i < np1; i++)
-    for (int j = 0; j < np1; j++) mu[i][j] = INF;
+    for (int j = 0; j < np1; j++) {
+      mu[i][j] = INF;
+      roll[i][j] = twist[i][j] = 0.0;
+    }
   maxrad = new double[np1];
   for (int i = 0; i < np1; i++) maxrad[i] = 0.0;
 }
@@ -89,7 +96,7 @@ void PairHardsphere::settings(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I J e_n e_t [mu]
+   pair_coeff I J e_n e_t [mu] [roll mu_r] [twist mu_w]
    pair_coeff * * file.hardsphere name_1 ... name_ntypes
 ------------------------------------------------------------------------- */
 
@@ -113,10 +120,10 @@ void PairHardsphere::coeff(int narg, char **arg)
     return;
   }
 
-  if (narg != 4 && narg != 5)
+  if (narg < 4)
     error->all(FLERR,
-               "Incorrect number of args for pair_coeff hardsphere: expected I J e_n e_t [mu], "
-               "got {} arguments",
+               "Incorrect number of args for pair_coeff hardsphere: expected I J e_n e_t [mu] "
+               "[roll mu_r] [twist mu_w], got {} arguments",
                narg);
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
@@ -129,14 +136,35 @@ void PairHardsphere::coeff(int narg, char **arg)
                arg[3]);
   const double en = utils::numeric(FLERR, arg[2], false, lmp);
   const double et = utils::numeric(FLERR, arg[3], false, lmp);
-  double fr = INF;
-  if (narg == 5) {
+  double fr = INF, rr = 0.0, tw = 0.0;
+  int iarg = 4;
+  if (narg > 4 && strcmp(arg[4], "roll") != 0 && strcmp(arg[4], "twist") != 0) {
     if (!utils::is_double(arg[4]))
       error->all(FLERR, 4, "Pair_coeff hardsphere mu = {} is not a number: it must be >= 0",
                  arg[4]);
     fr = utils::numeric(FLERR, arg[4], false, lmp);
     if (!(fr >= 0.0) || !std::isfinite(fr))
       error->all(FLERR, 4, "Pair_coeff hardsphere mu = {} is out of range: it must be >= 0", fr);
+    iarg = 5;
+  }
+  while (iarg < narg) {
+    const bool isroll = strcmp(arg[iarg], "roll") == 0;
+    if (!isroll && strcmp(arg[iarg], "twist") != 0)
+      error->all(FLERR, iarg, "Unknown pair_coeff hardsphere keyword {}: expected roll or twist",
+                 arg[iarg]);
+    if (iarg + 2 > narg)
+      utils::missing_cmd_args(FLERR, std::string("pair_coeff hardsphere ") + arg[iarg], error);
+    if (!utils::is_double(arg[iarg + 1]))
+      error->all(FLERR, iarg + 1,
+                 "Pair_coeff hardsphere {} = {} is not a number: it must be >= 0 and finite",
+                 arg[iarg], arg[iarg + 1]);
+    const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (!(v >= 0.0) || !std::isfinite(v))
+      error->all(FLERR, iarg + 1,
+                 "Pair_coeff hardsphere {} = {} is out of range: it must be >= 0 and finite",
+                 arg[iarg], v);
+    (isroll ? rr : tw) = v;
+    iarg += 2;
   }
   if (en < 0.0 || en > 1.0)
     error->all(FLERR, 2, "Pair_coeff hardsphere e_n = {} is out of range: it must be in [0, 1]",
@@ -151,6 +179,8 @@ void PairHardsphere::coeff(int narg, char **arg)
       e_n[i][j] = en;
       e_t[i][j] = et;
       mu[i][j] = fr;
+      roll[i][j] = rr;
+      twist[i][j] = tw;
       setflag[i][j] = 1;
       count++;
     }
@@ -331,10 +361,15 @@ double PairHardsphere::init_one(int i, int j)
       mu[i][j] = mix_flag == ARITHMETIC ? 0.5 * (fi + fj) : sqrt(fi * fj);
     else
       mu[i][j] = fi < INF ? fi : fj;
+    // rolling and twisting resistance: mixed like e_n (none on either type: none)
+    for (double **c : {roll, twist})
+      c[i][j] = mix_flag == ARITHMETIC ? 0.5 * (c[i][i] + c[j][j]) : sqrt(c[i][i] * c[j][j]);
   }
   e_n[j][i] = e_n[i][j];
   e_t[j][i] = e_t[i][j];
   mu[j][i] = mu[i][j];
+  roll[j][i] = roll[i][j];
+  twist[j][i] = twist[i][j];
 
   // keep the engine's table in sync
   const int ntypes = atom->ntypes;
@@ -343,6 +378,8 @@ double PairHardsphere::init_one(int i, int j)
   table_->et[i * (ntypes + 1) + j] = table_->et[j * (ntypes + 1) + i] = e_t[i][j];
   table_->hard[i * (ntypes + 1) + j] = table_->hard[j * (ntypes + 1) + i] = 1;
   table_->mu[i * (ntypes + 1) + j] = table_->mu[j * (ntypes + 1) + i] = mu[i][j];
+  table_->roll[i * (ntypes + 1) + j] = table_->roll[j * (ntypes + 1) + i] = roll[i][j];
+  table_->twist[i * (ntypes + 1) + j] = table_->twist[j * (ntypes + 1) + i] = twist[i][j];
 
   double cut = maxrad[i] + maxrad[j];
   if (cut <= 0.0) cut = 2.0 * maxrad_all;    // type not present yet
@@ -361,6 +398,8 @@ void PairHardsphere::write_restart(FILE *fp)
         fwrite(&e_n[i][j], sizeof(double), 1, fp);
         fwrite(&e_t[i][j], sizeof(double), 1, fp);
         fwrite(&mu[i][j], sizeof(double), 1, fp);
+        fwrite(&roll[i][j], sizeof(double), 1, fp);
+        fwrite(&twist[i][j], sizeof(double), 1, fp);
       }
     }
 }
@@ -368,6 +407,7 @@ void PairHardsphere::write_restart(FILE *fp)
 void PairHardsphere::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
+  const bool resist = restart_version >= 1;    // (files of earlier versions: no roll, twist)
   allocate();
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++)
@@ -379,23 +419,36 @@ void PairHardsphere::read_restart(FILE *fp)
           utils::sfread(FLERR, &e_n[i][j], sizeof(double), 1, fp, nullptr, error);
           utils::sfread(FLERR, &e_t[i][j], sizeof(double), 1, fp, nullptr, error);
           utils::sfread(FLERR, &mu[i][j], sizeof(double), 1, fp, nullptr, error);
+          if (resist) {
+            utils::sfread(FLERR, &roll[i][j], sizeof(double), 1, fp, nullptr, error);
+            utils::sfread(FLERR, &twist[i][j], sizeof(double), 1, fp, nullptr, error);
+          }
         }
         MPI_Bcast(&e_n[i][j], 1, MPI_DOUBLE, 0, world);
         MPI_Bcast(&e_t[i][j], 1, MPI_DOUBLE, 0, world);
         MPI_Bcast(&mu[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&roll[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&twist[i][j], 1, MPI_DOUBLE, 0, world);
       }
     }
 }
 
+// (the mixing flag carries the layout's version in its upper bits: 1, with roll and twist)
+static constexpr int RESTART_VERSION_SHIFT = 16;
+
 void PairHardsphere::write_restart_settings(FILE *fp)
 {
-  fwrite(&mix_flag, sizeof(int), 1, fp);
+  const int v = mix_flag | (1 << RESTART_VERSION_SHIFT);
+  fwrite(&v, sizeof(int), 1, fp);
 }
 
 void PairHardsphere::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &mix_flag, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&mix_flag, 1, MPI_INT, 0, world);
+  int v = 0;
+  if (comm->me == 0) utils::sfread(FLERR, &v, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&v, 1, MPI_INT, 0, world);
+  restart_version = v >> RESTART_VERSION_SHIFT;
+  mix_flag = v & ((1 << RESTART_VERSION_SHIFT) - 1);
 }
 
 void PairHardsphere::write_data(FILE *fp)
@@ -403,6 +456,8 @@ void PairHardsphere::write_data(FILE *fp)
   for (int i = 1; i <= atom->ntypes; i++) {
     fprintf(fp, "%d %g %g", i, e_n[i][i], e_t[i][i]);
     if (mu[i][i] < INF) fprintf(fp, " %g", mu[i][i]);
+    if (roll[i][i] > 0.0) fprintf(fp, " roll %g", roll[i][i]);
+    if (twist[i][i] > 0.0) fprintf(fp, " twist %g", twist[i][i]);
     fprintf(fp, "\n");
   }
 }
@@ -413,6 +468,8 @@ void PairHardsphere::write_data_all(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fprintf(fp, "%d %d %g %g", i, j, e_n[i][j], e_t[i][j]);
       if (mu[i][j] < INF) fprintf(fp, " %g", mu[i][j]);
+      if (roll[i][j] > 0.0) fprintf(fp, " roll %g", roll[i][j]);
+      if (twist[i][j] > 0.0) fprintf(fp, " twist %g", twist[i][j]);
       fprintf(fp, "\n");
     }
 }
@@ -423,5 +480,7 @@ void *PairHardsphere::extract(const char *str, int &dim)
   if (strcmp(str, "e_n") == 0) return (void *) e_n;
   if (strcmp(str, "e_t") == 0) return (void *) e_t;
   if (strcmp(str, "mu") == 0) return (void *) mu;
+  if (strcmp(str, "roll") == 0) return (void *) roll;
+  if (strcmp(str, "twist") == 0) return (void *) twist;
   return nullptr;
 }

@@ -49,8 +49,10 @@ class PairHardsphere : public Pair {
 
  protected:
   double **e_n, **e_t;
-  double **mu;       // Coulomb friction coefficient (infinity: none given, no cap)
-  double *maxrad;    // per type maximum radius (atoms, fix pour/deposit)
+  double **mu;                // Coulomb friction coefficient (infinity: none given, no cap)
+  double **roll, **twist;     // rolling and twisting resistance coefficients (0: none)
+  int restart_version = 0;    // of the restart file being read
+  double *maxrad;             // per type maximum radius (atoms, fix pour/deposit)
   double maxrad_all;
   HardSphere::CoeffTable *table_;
 

@@ -67,7 +67,7 @@ add_test(NAME example_pour
      /^guards:/ { g = \$3 + \$5 + \$7; f3 = 1 }
      /^energy balance drift/ { dr = \$9 + 0 }
      END { if (!f1 || !f2 || !f3 || ev != 0 || ff - w > 1e-6 || w - ff > 1e-6 || low > 1e-9 ||
-               ke > 1e-6 || g != 0 || dr > 1e-9 || dr < -1e-9) exit 1 }")
+               ke > 1e-12 || g != 0 || dr > 1e-9 || dr < -1e-9) exit 1 }")
 set_tests_properties(example_pour PROPERTIES LABELS examples TIMEOUT 300)
 
 # A self-gravitating cloud collapses into a rubble pile: a random packing, and the energy

@@ -179,6 +179,75 @@ TEST_F(ContactTest, InclineRollsOrSlides)
     }
 }
 
+// Rolling and twisting resistance (a wall's roll and twist, the angular impulse capped at the
+// coefficient times R P_n), against closed forms: a sphere rolling on a level floor slows at
+// (5/7) mu_r g and stops for good, one spinning about the vertical slows at 2.5 mu_w g / R and
+// stops; on an incline it stays at rest while tan(theta) <= mu_r and rolls with
+// (5/7) g (sin(theta) - mu_r cos(theta)) above.
+TEST_F(ContactTest, RollingAndTwistingResistance)
+{
+  const double R = 0.5, g = 1.0, dt = 0.01, v0 = 0.1, mr = 0.05, mw = 0.05, w0 = 1.0;
+  auto floor_run = [&](const std::vector<std::string> &state) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -5 5 -5 5 -1 5",
+              "create_box 1 b", "create_atoms 1 single 0 0 0.5 units box"});
+    unit_spheres();
+    commands(state);
+    commands({"pair_coeff 1 1 0.5 0.5", "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+              fmt::format("fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 1.0 roll {} "
+                          "twist {}",
+                          mr, mw),
+              fmt::format("timestep {}", dt), "run 100"});
+  };
+  // rolling: v = v0 - (5/7) mu_r g t, spin v / R
+  floor_run(
+      {fmt::format("velocity all set {} 0 0", v0), fmt::format("set atom 1 omega 0 {} 0", v0 / R)});
+  const double a = 5.0 / 7.0 * mr * g;
+  auto s = global_state(lmp);
+  EXPECT_NEAR(s[3], v0 - a * 100 * dt, 1e-12);
+  EXPECT_NEAR(s[7], (v0 - a * 100 * dt) / R, 1e-11);
+  command("run 500");    // (stops at t = v0 / a = 2.8)
+  s = global_state(lmp);
+  for (int d = 3; d < 9; d++) EXPECT_NEAR(s[d], 0.0, 1e-11) << d;    // (the solve's tolerance)
+  // travelled v0^2 / (2 a), less v0 dt / 2 of the first-order drift
+  EXPECT_NEAR(s[0], v0 * v0 / (2.0 * a) - 0.5 * v0 * dt, 2.0 * a * dt * dt + 1e-12);
+  EXPECT_NEAR(-fixvec("floor", 5), 1.0, 1e-9);
+  EXPECT_EQ(fixvec("hs", 2) + fixvec("hs", 4), 0.0);
+  // twisting: w = w0 - 2.5 mu_w g t / R
+  floor_run({fmt::format("set atom 1 omega 0 0 {}", w0)});
+  s = global_state(lmp);
+  const double wdot = 2.5 * mw * g / R;
+  EXPECT_NEAR(s[8], w0 - wdot * 100 * dt, 1e-12);
+  command("run 400");    // (stops at t = 4)
+  s = global_state(lmp);
+  for (int d = 3; d < 9; d++) EXPECT_NEAR(s[d], 0.0, 1e-11) << d;    // (the solve's tolerance)
+  // the incline
+  const double th = 0.3, n[3] = {std::sin(th), 0.0, std::cos(th)},
+               dn[3] = {std::cos(th), 0.0, -std::sin(th)};
+  for (double mu_r : {0.4, 0.1}) {
+    destroy();
+    create();
+    commands(
+        {"units lj", "atom_style sphere", "boundary f f f", "region b block -5 20 -3 3 -15 5",
+         "create_box 1 b",
+         fmt::format("create_atoms 1 single {:.17g} 0 {:.17g} units box", R * n[0], R * n[2])});
+    unit_spheres();
+    commands({"pair_coeff 1 1 0.5 0.5", "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+              fmt::format("fix slope all wall/hardsphere 0.5 0.0 plane 0 0 0 {:.17g} 0 {:.17g} "
+                          "mu 1.0 roll {}",
+                          n[0], n[2], mu_r),
+              fmt::format("timestep {}", dt), "run 300"});
+    const bool holds = std::tan(th) <= mu_r;
+    EXPECT_EQ(holds, mu_r == 0.4);
+    const double acc = holds ? 0.0 : 5.0 / 7.0 * g * (std::sin(th) - mu_r * std::cos(th));
+    s = global_state(lmp);
+    EXPECT_NEAR(s[3] * dn[0] + s[5] * dn[2], acc * 300 * dt, 1e-9) << mu_r;
+    EXPECT_NEAR(s[3] * n[0] + s[5] * n[2], 0.0, 1e-9) << mu_r;
+    EXPECT_NEAR(s[7], acc * 300 * dt / R, 1e-9) << mu_r;
+  }
+}
+
 // Bad input is named with its allowed range; contacts need replicated mode.
 TEST_F(ContactTest, BadInput)
 {
@@ -198,6 +267,10 @@ TEST_F(ContactTest, BadInput)
                    command("fix hs all nve/hardsphere contact yes capture 0"));
   EXPECT_LMP_ERROR("Expected boolean parameter instead of 'maybe'",
                    command("fix hs all nve/hardsphere contact maybe"));
+  EXPECT_LMP_ERROR("roll = -1 must be >= 0 and finite",
+                   command("fix w all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 roll -1"));
+  EXPECT_LMP_ERROR("twist = x is not a number",
+                   command("fix w all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 twist x"));
   EXPECT_LMP_ERROR("contact yes works with parallel replicated only",
                    command("fix hs all nve/hardsphere contact yes parallel domain"));
 }

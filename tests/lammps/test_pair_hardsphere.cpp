@@ -78,7 +78,13 @@ TEST_F(PairTest, BadInput)
   EXPECT_LMP_ERROR("e_n = -0.1 is out of range", command("pair_coeff 1 1 -0.1 1.0"));
   EXPECT_LMP_ERROR("e_t = -2 is out of range", command("pair_coeff 1 1 0.5 -2"));
   EXPECT_LMP_ERROR("expected I J e_n e_t", command("pair_coeff 1 1 0.5"));
-  EXPECT_LMP_ERROR("expected I J e_n e_t", command("pair_coeff 1 1 0.5 0.5 0.5 0.5"));
+  EXPECT_LMP_ERROR("Unknown pair_coeff hardsphere keyword 0.5: expected roll or twist",
+                   command("pair_coeff 1 1 0.5 0.5 0.5 0.5"));
+  EXPECT_LMP_ERROR("roll = -0.1 is out of range: it must be >= 0",
+                   command("pair_coeff 1 1 0.5 0.5 0.5 roll -0.1"));
+  EXPECT_LMP_ERROR("twist = x is not a number", command("pair_coeff 1 1 0.5 0.5 twist x"));
+  EXPECT_LMP_ERROR("Illegal pair_coeff hardsphere roll command: missing argument",
+                   command("pair_coeff 1 1 0.5 0.5 roll"));
   EXPECT_LMP_ERROR("Numeric index 3 is out of bounds", command("pair_coeff 1 3 0.5 0.5"));
   EXPECT_LMP_ERROR("unexpected argument", command("pair_style hardsphere 2.5"));
   // values that are not numbers are named as such (not taken for a parameter file)
@@ -164,6 +170,40 @@ TEST_F(PairTest, HybridOverlayOnOnePairIsAnError)
   EXPECT_LMP_ERROR("gives type pair 2 2 to hardsphere and to another style", command("run 0"));
 }
 
+// Rolling and twisting resistance: the roll and twist keywords (with or without mu), mixing
+// (like e_n: geometric, so a type without one gives the pair none; arithmetic means), restart
+// files.
+TEST_F(PairTest, RollingAndTwistingCoefficients)
+{
+  box(3);
+  const std::string file = "hs_pair_roll_" + std::to_string(nprocs()) + ".rst";
+  commands({"pair_style hardsphere", "pair_coeff 1 1 0.5 0.9 0.4 roll 0.04 twist 0.01",
+            "pair_coeff 2 2 0.8 0.5 twist 0.04 roll 0.09", "pair_coeff 3 3 0.7 0.5",
+            "create_atoms 1 single 1 1 1", "set type 1 diameter 1.0", "fix hs all nve/hardsphere",
+            "run 0"});
+  EXPECT_DOUBLE_EQ(coeff("roll", 1, 1), 0.04);
+  EXPECT_DOUBLE_EQ(coeff("twist", 1, 1), 0.01);
+  EXPECT_DOUBLE_EQ(coeff("mu", 1, 1), 0.4);
+  EXPECT_DOUBLE_EQ(coeff("roll", 2, 2), 0.09);
+  EXPECT_EQ(coeff("mu", 2, 2), std::numeric_limits<double>::infinity());
+  EXPECT_NEAR(coeff("roll", 1, 2), 0.06, 1e-15);
+  EXPECT_NEAR(coeff("twist", 2, 1), 0.02, 1e-15);
+  EXPECT_EQ(coeff("roll", 1, 3), 0.0);
+  command("write_restart " + file);
+  destroy();
+  create();
+  commands({"read_restart " + file, "fix hs all nve/hardsphere", "run 0"});
+  EXPECT_DOUBLE_EQ(coeff("roll", 2, 2), 0.09);
+  EXPECT_DOUBLE_EQ(coeff("twist", 1, 1), 0.01);
+  EXPECT_NEAR(coeff("roll", 2, 1), 0.06, 1e-15);
+  EXPECT_DOUBLE_EQ(coeff("mu", 1, 1), 0.4);
+  command("pair_modify mix arithmetic");
+  command("run 0");
+  EXPECT_NEAR(coeff("roll", 1, 3), 0.02, 1e-15);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (lmp->comm->me == 0) std::remove(file.c_str());
+}
+
 // The optional Coulomb friction coefficient: pair_coeff's fifth value, a parameter file's fifth
 // column, mixing (like e_n when both types give one, the one given otherwise, none: no cap),
 // restart files, and its bad values.
@@ -207,7 +247,8 @@ TEST_F(PairTest, FrictionCoefficients)
   EXPECT_LMP_ERROR("mu = -0.1 is out of range: it must be >= 0",
                    command("pair_coeff 1 1 0.5 0.5 -0.1"));
   EXPECT_LMP_ERROR("mu = abc is not a number", command("pair_coeff 1 1 0.5 0.5 abc"));
-  EXPECT_LMP_ERROR("expected I J e_n e_t \\[mu\\]", command("pair_coeff 1 1 0.5 0.5 0.1 0.2"));
+  EXPECT_LMP_ERROR("Unknown pair_coeff hardsphere keyword 0.2",
+                   command("pair_coeff 1 1 0.5 0.5 0.1 0.2"));
   MPI_Barrier(MPI_COMM_WORLD);
   if (lmp->comm->me == 0) std::remove(pot.c_str());
 }

@@ -163,3 +163,36 @@ TEST(ContactSolve, DisturbanceIsSolvedWhereItIs)
   for (int k = 0; k < n; k++) EXPECT_NEAR(b[k].v[2], 0.0, 1e-13) << k;
   EXPECT_LT(r.updates, 50);    // (a sweep alone: 1999 updates)
 }
+
+// Rolling and twisting resistance between two spheres pressed together (P_n = m u): the
+// angular impulse that would stop their relative spin, capped at roll P_n across the normal and
+// twist P_n along it (mu = 0: no sliding friction to mix in).
+TEST(ContactSolve, RollingAndTwistingCapsTheAngularImpulse)
+{
+  const double T = 0.01, R = 0.5, u = 0.1, I = 0.4 * R * R, om = 1.0;
+  for (double len : {0.001, 1.0}) {    // (capped; sticking)
+    for (int axis : {0, 1}) {          // twisting (along n = x); rolling (across it)
+      ContactBody a, b;
+      for (int d = 0; d < 3; d++) a.v[d] = a.w[d] = b.v[d] = b.w[d] = 0.0;
+      a.v[0] = u;
+      b.v[0] = -u;
+      a.w[axis] = om;
+      a.invm = b.invm = 1.0;
+      a.invI = b.invI = 1.0 / I;
+      std::vector<ContactBody> bodies = {a, b};
+      ContactPoint c = contact(0, 1, 1, 0, 0);
+      c.rough = true;
+      c.mu = 0.0;
+      (axis == 0 ? c.twist : c.roll) = len;
+      std::vector<ContactPoint> cs = {c};
+      const auto r = solve_contacts(bodies, cs, {0}, T, 1e-15, 1000);
+      EXPECT_TRUE(r.converged);
+      EXPECT_NEAR(cs[0].P[0], u, 1e-14);    // on b, along +x
+      const double stop = 0.5 * om * I;     // stops the relative spin
+      const double m = std::min(stop, len * u);
+      EXPECT_NEAR(std::fabs(cs[0].M[axis]), m, 1e-13) << len << " " << axis;
+      EXPECT_NEAR(bodies[0].w[axis], om - m / I, 1e-12) << len << " " << axis;
+      EXPECT_NEAR(bodies[1].w[axis], m / I, 1e-12) << len << " " << axis;
+    }
+  }
+}
