@@ -403,6 +403,7 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
   };
   auto seed = [&]() {    // the contacts out of balance; returns the largest residual
     double worst = 0.0;
+    r.checks += m;
     for (int q = 0; q < m; q++) {
       const double res = contact_residual(bodies, contacts[order[q]], T);
       worst = std::max(worst, res);
@@ -416,7 +417,10 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
   r.residual = seed();
   r.converged = false;
   bool forward = true;
-  while (r.updates < budget) {
+  // (the budget counts the residuals that confirmations evaluate too: a solve that stalls with a
+  // few contacts just above tol would otherwise confirm, over every contact, after each handful
+  // of updates, without bound)
+  while (r.updates + r.checks < budget) {
     if (nmarked == 0) {
       // nothing marked: every update since moved its contact by at most tol, which may have
       // added up; confirmed by the residuals themselves
@@ -426,7 +430,8 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
         break;
       }
     }
-    for (int q = forward ? next_marked(0) : prev_marked(m - 1); q >= 0 && r.updates < budget;
+    for (int q = forward ? next_marked(0) : prev_marked(m - 1);
+         q >= 0 && r.updates + r.checks < budget;
          q = forward ? next_marked(q + 1) : prev_marked(q - 1)) {
       marked[q >> 6] &= ~(1ULL << (q & 63));
       nmarked--;

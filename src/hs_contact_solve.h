@@ -59,6 +59,7 @@ struct ContactPoint {
 struct ContactSolveResult {
   int iterations = 0;       // sweep equivalents: contact updates over the number of contacts
   long long updates = 0;    // contact updates
+  long long checks = 0;     // contacts' residuals evaluated (the confirmations of convergence)
   double residual = 0.0;    // the natural residual at the end (velocity units)
   bool converged = true;
 };

@@ -9,6 +9,7 @@ add_executable(test_kernels unit/test_collision.cpp unit/test_contact.cpp unit/t
   unit/test_small_list.cpp
   unit/test_event_queue.cpp)
 target_link_libraries(test_kernels PRIVATE hskernels GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_kernels PRIVATE HARDSPHERE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_kernels DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Style tests: a LAMMPS instance through the C++ API, the built plugin loaded with "plugin load"

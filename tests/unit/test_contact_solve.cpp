@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace HardSphere;
 
@@ -195,4 +196,45 @@ TEST(ContactSolve, RollingAndTwistingCapsTheAngularImpulse)
       EXPECT_NEAR(bodies[1].w[axis], m / I, 1e-12) << len << " " << axis;
     }
   }
+}
+
+// The work of a solve that cannot reach its tolerance stays within its budget, confirmations of
+// convergence included: each one evaluates every contact's residual, and a solve that stalls
+// with a few contacts just above the tolerance must not confirm after every handful of updates
+// (a bed of 1000 spheres at rest once spent 42 s in one step so). The group is one dumped from
+// a settling pour of 36 spheres (tests/unit/data/contact_group_36.txt: T, tol, bodies,
+// contacts, then per body v w 1/m 1/I, per contact a b n ra rb v_wall gap mu rough P), solved
+// to a millionth of its tolerance, below round-off.
+TEST(ContactSolve, StalledSolveStaysWithinItsBudget)
+{
+  FILE *f = std::fopen(HARDSPHERE_SOURCE_DIR "/tests/unit/data/contact_group_36.txt", "r");
+  ASSERT_NE(f, nullptr);
+  double T = 0.0, tol = 0.0;
+  int nb = 0;
+  size_t nc = 0;
+  ASSERT_EQ(std::fscanf(f, "%lf %lf %d %zu", &T, &tol, &nb, &nc), 4);
+  std::vector<ContactBody> b(nb);
+  for (auto &x : b)
+    ASSERT_EQ(std::fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf", &x.v[0], &x.v[1], &x.v[2], &x.w[0],
+                          &x.w[1], &x.w[2], &x.invm, &x.invI),
+              8);
+  std::vector<ContactPoint> c(nc);
+  for (auto &x : c) {
+    int rough = 0;
+    ASSERT_EQ(std::fscanf(f, "%d %d %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %d %lf %lf %lf", &x.a,
+                          &x.b, &x.n[0], &x.n[1], &x.n[2], &x.ra, &x.rb, &x.vb[0], &x.vb[1],
+                          &x.vb[2], &x.gap, &x.mu, &rough, &x.P[0], &x.P[1], &x.P[2]),
+              16);
+    x.rough = rough != 0;
+  }
+  std::fclose(f);
+  std::vector<int> order(nc);
+  for (size_t k = 0; k < nc; k++) order[k] = static_cast<int>(k);
+  const int maxiter = 30000;
+  const auto r = solve_contacts(b, c, order, T, 1e-6 * tol, maxiter);
+  const long long m = static_cast<long long>(nc);
+  EXPECT_FALSE(r.converged);
+  EXPECT_LE(r.updates + r.checks, (maxiter + 2) * m);
+  // (while getting within a thousandth of the group's own tolerance)
+  EXPECT_LT(r.residual, 1e-3 * tol);
 }
