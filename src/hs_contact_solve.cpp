@@ -128,35 +128,45 @@ static void set_impulse(std::vector<ContactBody> &bodies, ContactPoint &c, doubl
   apply_contact_impulse(bodies, c, dP);
 }
 
-// One Gauss-Seidel update of contact c; returns the largest change of its velocity.
-static double update(std::vector<ContactBody> &bodies, ContactPoint &c, double T)
+// The impulse pn n + pt that one exact update of contact c's normal and tangential laws gives
+// from the bodies' present velocities; returns the change of its velocity (0: no mass).
+static double exact_impulse(const std::vector<ContactBody> &bodies, const ContactPoint &c, double T,
+                            double &pn, double *pt)
 {
-  const ContactBody *A = c.a >= 0 ? &bodies[c.a] : nullptr;
-  const ContactBody *B = c.b >= 0 ? &bodies[c.b] : nullptr;
-  const double ma = A ? A->invm : 0.0, mb = B ? B->invm : 0.0;
-  const double kn = ma + mb;
+  const double kn = (c.a >= 0 ? bodies[c.a].invm : 0.0) + (c.b >= 0 ? bodies[c.b].invm : 0.0);
+  const double pn_old = dot3(c.P, c.n);
+  pn = pn_old;
+  for (int d = 0; d < 3; d++) pt[d] = c.rough ? c.P[d] - pn_old * c.n[d] : 0.0;
   if (!(kn > 0.0)) return 0.0;
   double u[3];
   contact_velocity(bodies, c, u);
   const double un = dot3(u, c.n);
-  const double pn_old = dot3(c.P, c.n);
-  double pt_old[3];
-  for (int d = 0; d < 3; d++) pt_old[d] = c.P[d] - pn_old * c.n[d];
-  const double pn = std::max(0.0, pn_old - (un + c.gap / T) / kn);
-  double pt[3] = {0.0, 0.0, 0.0};
+  pn = std::max(0.0, pn_old - (un + c.gap / T) / kn);
   double change = std::fabs(pn - pn_old) * kn;
   if (c.rough) {
-    const double kt = kn + (A ? c.ra * c.ra * A->invI : 0.0) + (B ? c.rb * c.rb * B->invI : 0.0);
+    const double kt = kn + (c.a >= 0 ? c.ra * c.ra * bodies[c.a].invI : 0.0) +
+        (c.b >= 0 ? c.rb * c.rb * bodies[c.b].invI : 0.0);
     // the tangential relative velocity (a normal impulse does not change it for spheres)
-    double ut[3];
-    for (int d = 0; d < 3; d++) ut[d] = u[d] - un * c.n[d];
-    for (int d = 0; d < 3; d++) pt[d] = pt_old[d] - ut[d] / kt;
+    double pt_old[3];
+    for (int d = 0; d < 3; d++) {
+      pt_old[d] = pt[d];
+      pt[d] = pt_old[d] - (u[d] - un * c.n[d]) / kt;
+    }
     cap_tangential(pt, c.mu * pn);
     double dpt[3] = {pt[0] - pt_old[0], pt[1] - pt_old[1], pt[2] - pt_old[2]};
     change = std::max(change, std::sqrt(dot3(dpt, dpt)) * kt);
   }
+  return change;
+}
+
+// One Gauss-Seidel update of contact c; returns the largest change of its velocity.
+static double update(std::vector<ContactBody> &bodies, ContactPoint &c, double T)
+{
+  const double kn = (c.a >= 0 ? bodies[c.a].invm : 0.0) + (c.b >= 0 ? bodies[c.b].invm : 0.0);
+  if (!(kn > 0.0)) return 0.0;
+  double pn, pt[3], m[3];
+  double change = exact_impulse(bodies, c, T, pn, pt);
   set_impulse(bodies, c, pn, pt);
-  double m[3];
   if (resists(c)) {
     change = std::max(change, angular_update(bodies, c, pn, m));
     set_angular(bodies, c, m);
@@ -178,26 +188,10 @@ static constexpr int SUBSPACE_MAX_CG = 30;
 static double contact_residual(const std::vector<ContactBody> &bodies, const ContactPoint &c,
                                double T)
 {
-  const double kn = (c.a >= 0 ? bodies[c.a].invm : 0.0) + (c.b >= 0 ? bodies[c.b].invm : 0.0);
-  if (!(kn > 0.0)) return 0.0;
-  double u[3];
-  contact_velocity(bodies, c, u);
-  const double un = dot3(u, c.n), pn = dot3(c.P, c.n);
-  const double pn1 = std::max(0.0, pn - (un + c.gap / T) / kn);
-  double worst = std::fabs(pn1 - pn) * kn;
-  if (!c.rough) return worst;
-  const double kt = kn + (c.a >= 0 ? c.ra * c.ra * bodies[c.a].invI : 0.0) +
-      (c.b >= 0 ? c.rb * c.rb * bodies[c.b].invI : 0.0);
-  double pt[3], q[3];
-  for (int d = 0; d < 3; d++) {
-    pt[d] = c.P[d] - pn * c.n[d];
-    q[d] = pt[d] - (u[d] - un * c.n[d]) / kt;
-  }
-  cap_tangential(q, c.mu * pn1);
-  double dq[3] = {q[0] - pt[0], q[1] - pt[1], q[2] - pt[2]};
-  worst = std::max(worst, std::sqrt(dot3(dq, dq)) * kt);
-  double m[3];
-  if (resists(c)) worst = std::max(worst, angular_update(bodies, c, pn1, m));
+  double pn, pt[3], m[3];
+  double worst = exact_impulse(bodies, c, T, pn, pt);
+  // (the angular part from the velocities before the update's impulse: an estimate)
+  if (resists(c)) worst = std::max(worst, angular_update(bodies, c, pn, m));
   return worst;
 }
 
