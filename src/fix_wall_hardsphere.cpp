@@ -43,7 +43,8 @@ FixWallHardsphere::FixWallHardsphere(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 5;
   if (strcmp(arg[3], "file") == 0) {
     if (narg < 8) utils::missing_cmd_args(FLERR, cmd + " file", error);
-    PairHardsphere::lookup(lmp, arg[4], arg[5], arg[6], wall->en, wall->et, &wall->mu);
+    PairHardsphere::lookup(lmp, arg[4], arg[5], arg[6], wall->en, wall->et, &wall->mu, &wall->roll,
+                           &wall->twist);
     iarg = 7;
   } else {
     wall->en = utils::numeric(FLERR, arg[3], false, lmp);

@@ -188,12 +188,12 @@ void PairHardsphere::coeff(int narg, char **arg)
 }
 
 /* ----------------------------------------------------------------------
-   parameter file: lines "material1 material2 e_n e_t [mu]"; '#' starts a comment
+   parameter file: lines "material1 material2 e_n e_t [mu] [roll x] [twist y]"; '#' starts a comment
 ------------------------------------------------------------------------- */
 
 void PairHardsphere::read_entries(
     LAMMPS *lmp, const char *file,
-    std::map<std::pair<std::string, std::string>, std::array<double, 3>> &entries,
+    std::map<std::pair<std::string, std::string>, std::array<double, NFILE>> &entries,
     std::string &errmsg)
 {
   try {
@@ -205,7 +205,34 @@ void PairHardsphere::read_entries(
       std::string m2 = values.next_string();
       const double en = values.next_double();
       const double et = values.next_double();
-      const double fr = values.has_next() ? values.next_double() : INF;
+      // optional mu column, then optional "roll x" and "twist y" pairs
+      double fr = INF, rr = 0.0, tw = 0.0;
+      if (values.has_next()) {
+        std::string tok = values.next_string();
+        if (tok != "roll" && tok != "twist") {
+          fr = ValueTokenizer(tok).next_double();
+          tok = values.has_next() ? values.next_string() : std::string();
+        }
+        while (!tok.empty() && errmsg.empty()) {
+          if (tok != "roll" && tok != "twist") {
+            errmsg = fmt::format("Hardsphere parameter file {}: unknown keyword {} for {} {}: "
+                                 "expected roll or twist",
+                                 file, tok, m1, m2);
+            break;
+          }
+          if (!values.has_next()) {
+            errmsg = fmt::format("Hardsphere parameter file {}: {} needs a value for {} {}", file,
+                                 tok, m1, m2);
+            break;
+          }
+          const double v = values.next_double();
+          if (!(v >= 0.0))
+            errmsg = fmt::format("Hardsphere parameter file {}: {} = {} must be >= 0 for {} {}",
+                                 file, tok, v, m1, m2);
+          (tok == "roll" ? rr : tw) = v;
+          tok = values.has_next() ? values.next_string() : std::string();
+        }
+      }
       if (en < 0.0 || en > 1.0 || et < -1.0 || et > 1.0)
         errmsg = fmt::format("Hardsphere parameter file {}: e_n = {} must be in [0, 1] and "
                              "e_t = {} in [-1, 1] for {} {}",
@@ -213,8 +240,8 @@ void PairHardsphere::read_entries(
       if (!(fr >= 0.0))
         errmsg = fmt::format("Hardsphere parameter file {}: mu = {} must be >= 0 for {} {}", file,
                              fr, m1, m2);
-      entries[{m1, m2}] = {en, et, fr};
-      entries[{m2, m1}] = {en, et, fr};
+      entries[{m1, m2}] = {en, et, fr, rr, tw};
+      entries[{m2, m1}] = {en, et, fr, rr, tw};
     }
   } catch (std::exception &e) {
     errmsg = fmt::format("Cannot read hardsphere parameter file {}: {}", file, e.what());
@@ -222,12 +249,13 @@ void PairHardsphere::read_entries(
 }
 
 bool PairHardsphere::lookup(LAMMPS *lmp, const char *file, const std::string &m1,
-                            const std::string &m2, double &en, double &et, double *mu)
+                            const std::string &m2, double &en, double &et, double *mu, double *roll,
+                            double *twist)
 {
   std::string errmsg;
-  double v[3] = {0.0, 0.0, INF};
+  double v[NFILE] = {0.0, 0.0, INF, 0.0, 0.0};
   if (lmp->comm->me == 0) {
-    std::map<std::pair<std::string, std::string>, std::array<double, 3>> entries;
+    std::map<std::pair<std::string, std::string>, std::array<double, NFILE>> entries;
     read_entries(lmp, file, entries, errmsg);
     if (errmsg.empty()) {
       auto it = entries.find({m1, m2});
@@ -235,7 +263,7 @@ bool PairHardsphere::lookup(LAMMPS *lmp, const char *file, const std::string &m1
         errmsg = fmt::format("Hardsphere parameter file {} has no entry for materials {} {}", file,
                              m1, m2);
       else
-        for (int k = 0; k < 3; k++) v[k] = it->second[k];
+        for (int k = 0; k < NFILE; k++) v[k] = it->second[k];
     }
   }
   int len = errmsg.size();
@@ -245,10 +273,12 @@ bool PairHardsphere::lookup(LAMMPS *lmp, const char *file, const std::string &m1
     MPI_Bcast(&errmsg[0], len, MPI_CHAR, 0, lmp->world);
     lmp->error->all(FLERR, errmsg);
   }
-  MPI_Bcast(v, 3, MPI_DOUBLE, 0, lmp->world);
+  MPI_Bcast(v, NFILE, MPI_DOUBLE, 0, lmp->world);
   en = v[0];
   et = v[1];
   if (mu && v[2] < INF) *mu = v[2];
+  if (roll) *roll = v[3];
+  if (twist) *twist = v[4];
   return true;
 }
 
@@ -256,10 +286,10 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
 {
   // rank 0 reads and looks up; errors are broadcast so that every rank stops cleanly
   const int ntypes = atom->ntypes;
-  std::vector<double> vals(3 * (ntypes + 1) * (ntypes + 1), -2.0);
+  std::vector<double> vals(NFILE * (ntypes + 1) * (ntypes + 1), -2.0);
   std::string errmsg;
   if (comm->me == 0) {
-    std::map<std::pair<std::string, std::string>, std::array<double, 3>> entries;
+    std::map<std::pair<std::string, std::string>, std::array<double, NFILE>> entries;
     read_entries(lmp, file, entries, errmsg);
     for (int i = 1; i <= ntypes && errmsg.empty(); i++)
       for (int j = i; j <= ntypes && errmsg.empty(); j++) {
@@ -270,7 +300,7 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
                                file, names[i - 1], names[j - 1]);
           break;
         }
-        for (int k = 0; k < 3; k++) vals[3 * (i * (ntypes + 1) + j) + k] = it->second[k];
+        for (int k = 0; k < NFILE; k++) vals[NFILE * (i * (ntypes + 1) + j) + k] = it->second[k];
       }
   }
   int len = errmsg.size();
@@ -283,11 +313,13 @@ void PairHardsphere::read_file(const char *file, int /*nnames*/, char **names)
   MPI_Bcast(vals.data(), vals.size(), MPI_DOUBLE, 0, world);
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
-      const double en = vals[3 * (i * (ntypes + 1) + j)];
-      if (en < -1.0) continue;
-      e_n[i][j] = en;
-      e_t[i][j] = vals[3 * (i * (ntypes + 1) + j) + 1];
-      mu[i][j] = vals[3 * (i * (ntypes + 1) + j) + 2];
+      const double *v = &vals[NFILE * (i * (ntypes + 1) + j)];
+      if (v[0] < -1.0) continue;
+      e_n[i][j] = v[0];
+      e_t[i][j] = v[1];
+      mu[i][j] = v[2];
+      roll[i][j] = v[3];
+      twist[i][j] = v[4];
       setflag[i][j] = 1;
     }
 }

@@ -48,6 +48,7 @@ class PairHardsphere : public Pair {
   double max_radius() const { return maxrad_all; }
 
  protected:
+  static constexpr int NFILE = 5;    // values per parameter file entry: e_n e_t mu roll twist
   double **e_n, **e_t;
   double **mu;                // Coulomb friction coefficient (infinity: none given, no cap)
   double **roll, **twist;     // rolling and twisting resistance coefficients (0: none)
@@ -60,14 +61,16 @@ class PairHardsphere : public Pair {
   void read_file(const char *file, int narg, char **names);
   static void
   read_entries(class LAMMPS *, const char *file,
-               std::map<std::pair<std::string, std::string>, std::array<double, 3>> &entries,
+               std::map<std::pair<std::string, std::string>, std::array<double, NFILE>> &entries,
                std::string &errmsg);
 
  public:
-  // e_n, e_t and (when the file gives it, and mu is not null) the friction coefficient of a
+  // e_n, e_t and (when the file gives it, and mu is not null) the friction coefficient and
+  // (when not null; 0 when the file has none) the rolling and twisting resistance of a
   // material pair from a parameter file (read on rank 0, errors on all ranks)
   static bool lookup(class LAMMPS *, const char *file, const std::string &m1, const std::string &m2,
-                     double &en, double &et, double *mu = nullptr);
+                     double &en, double &et, double *mu = nullptr, double *roll = nullptr,
+                     double *twist = nullptr);
 };
 
 }    // namespace LAMMPS_NS

@@ -7,7 +7,9 @@
 #include "atom.h"
 #include "comm.h"
 #include "fix.h"
+#include "force.h"
 #include "modify.h"
+#include "pair.h"
 #include "update.h"
 
 #include <cmath>
@@ -246,6 +248,78 @@ TEST_F(ContactTest, RollingAndTwistingResistance)
     EXPECT_NEAR(s[3] * n[0] + s[5] * n[2], 0.0, 1e-9) << mu_r;
     EXPECT_NEAR(s[7], acc * 300 * dt / R, 1e-9) << mu_r;
   }
+}
+
+// Rolling and twisting resistance read from parameter files ("roll x", "twist y" after the
+// optional mu column) by pair_coeff and by fix wall/hardsphere file. The pair's resistance
+// length is mu_w R_eff (R_eff = R1 R2 / (R1 + R2)): a sphere spinning about the vertical on top
+// of another one, which stands on a floor without twisting resistance, passes it the torque
+// mu_w R_eff m g, until both spin at half the first rate (angular momentum).
+TEST_F(ContactTest, ResistanceFromParameterFiles)
+{
+  const double R = 0.5, g = 1.0, dt = 0.01, v0 = 0.1, mw = 0.2, mr = 0.05, w0 = 1.0;
+  const std::string pot = "hs_contact_resist_" + std::to_string(nprocs()) + ".hardsphere";
+  if (lmp->comm->me == 0) {
+    FILE *fp = fopen(pot.c_str(), "w");
+    fprintf(fp,
+            "# m1 m2 e_n e_t [mu] [roll x] [twist y]\n"
+            "glass glass 0.5 0.5 1.0 twist %g\n"
+            "glass floor 0.5 0.5 1.0 roll %g\n"
+            "glass rim 0.5 0.5 twist 0.3 roll 0.1\n",
+            mw, mr);
+    fclose(fp);
+    fp = fopen(("bad_" + pot).c_str(), "w");
+    fprintf(fp, "glass bad 0.5 0.5 1.0 roll -0.1\n");
+    fclose(fp);
+    fp = fopen(("odd_" + pot).c_str(), "w");
+    fprintf(fp, "glass odd 0.5 0.5 1.0 rol 0.1\n");
+    fclose(fp);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  auto setup = [&](int n) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -5 5 -5 5 -1 5",
+              "create_box 1 b"});
+    for (int k = 0; k < n; k++)
+      command(fmt::format("create_atoms 1 single 0 0 {} units box", R + 2 * R * k));
+    commands({"set type 1 diameter 1.0", "set type 1 mass 1.0", "pair_style hardsphere",
+              "pair_coeff * * " + pot + " glass",
+              "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+              "fix floor all wall/hardsphere file " + pot + " glass floor plane 0 0 0 0 0 1",
+              fmt::format("timestep {}", dt)});
+  };
+  // the wall's roll from the file: v = v0 - (5/7) mu_r g t
+  setup(1);
+  commands({fmt::format("velocity all set {} 0 0", v0),
+            fmt::format("set atom 1 omega 0 {} 0", v0 / R), "run 100"});
+  auto s = global_state(lmp);
+  EXPECT_NEAR(s[3], v0 - 5.0 / 7.0 * mr * g * 100 * dt, 1e-12);
+  int dim = 0;
+  auto **twist = static_cast<double **>(lmp->force->pair->extract("twist", dim));
+  ASSERT_NE(twist, nullptr);
+  EXPECT_DOUBLE_EQ(twist[1][1], mw);
+  // the pair's twist from the file, with R_eff = R / 2: each spin changes at mu_w (R/2) m g / I
+  setup(2);
+  commands({fmt::format("set atom 2 omega 0 0 {}", w0), "run 50"});
+  const double alpha = mw * 0.5 * R * g / (0.4 * R * R);
+  s = global_state(lmp);
+  EXPECT_NEAR(s[9 + 8], w0 - alpha * 50 * dt, 1e-9);
+  EXPECT_NEAR(s[8], alpha * 50 * dt, 1e-9);
+  command("run 100");    // (the spins meet at t = w0 / (2 alpha) = 1)
+  s = global_state(lmp);
+  EXPECT_NEAR(s[9 + 8], 0.5 * w0, 1e-9);
+  EXPECT_NEAR(s[8], 0.5 * w0, 1e-9);
+  EXPECT_NEAR(s[9], 0.0, 1e-12);    // (the upper sphere stays on top)
+  // bad values and keywords are named
+  EXPECT_LMP_ERROR(
+      "roll = -0.1 must be >= 0 for glass bad",
+      command("fix w2 all wall/hardsphere file bad_" + pot + " glass bad plane 0 0 0 0 0 1"));
+  EXPECT_LMP_ERROR("unknown keyword rol for glass odd: expected roll or twist",
+                   command("pair_coeff * * odd_" + pot + " glass"));
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (lmp->comm->me == 0)
+    for (const std::string &f : {pot, "bad_" + pot, "odd_" + pot}) std::remove(f.c_str());
 }
 
 // Bad input is named with its allowed range; contacts need replicated mode.
