@@ -12,8 +12,8 @@ out=$here/bench/out/pour_rest.md
 cd "$here/bench/out"
 SIZES=${SIZES:-"3 4 4 1500;4 19 6 3000;10 10 13 4000"}
 {
-  echo "| spheres | settle steps | settle seconds | KE per sphere at rest (m g D) | rotational | floor force - weight | overlaps > 1e-9 D at rest | sweeps per step at rest | seconds per step at rest | free flight | ratio |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| spheres | settle steps | settle seconds | KE per sphere at rest (m g D) | rotational | floor force - weight | overlaps > 1e-9 D at rest | sweeps per step at rest | spheres asleep | seconds per step at rest | free flight | ratio |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   IFS=';' read -ra rows <<< "$SIZES"
   for row in "${rows[@]}"; do
     read -r n layers side settle <<< "$row"
@@ -27,16 +27,17 @@ import re, sys
 pour, free, settle = sys.argv[1], sys.argv[2], int(sys.argv[3])
 d = dict(re.findall(r"(\w+)=(\S+)", [l for l in pour.splitlines() if l.startswith("BENCH")][0]))
 loops = [float(x) for x in re.findall(r"Loop time of ([0-9.e+-]+)", pour)]
+rest_steps = int(re.findall(r"Loop time of [0-9.e+-]+ on \d+ procs for (\d+) steps", pour)[-1])
 rest = pour.split("REST RUN", 1)[1]
 setup = rest.split("Loop time", 1)[0]
 warned = len(re.findall(r"overlap|behind", setup))
 fl = re.findall(r"Loop time of ([0-9.e+-]+) on \d+ procs for (\d+) steps with (\d+)", free)[0]
 nf = int(fl[2])
-rest_step = loops[-1] / 1000
+rest_step = loops[-1] / rest_steps
 free_step = float(fl[0]) / int(fl[1]) * int(d["n"]) / nf    # (scaled to as many spheres)
 print(f"| {d['n']} | {settle} | {loops[0]:.3g} | {float(d['ke_per_sphere']):.2g} | "
       f"{float(d['rot_per_sphere']):.2g} | {float(d['floor_minus_weight']):.2g} | "
-      f"{'none' if warned == 0 else 'warned'} | {d['sweeps_at_rest']} | {rest_step:.3g} | "
+      f"{'none' if warned == 0 else 'warned'} | {d['sweeps_at_rest']} | {float(d['asleep']):.0f} | {rest_step:.3g} | "
       f"{free_step:.3g} | {rest_step / free_step:.3g} |")
 PY
   done

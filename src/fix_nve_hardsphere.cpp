@@ -223,6 +223,21 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, iarg + 1, "Fix nve/hardsphere contact_iter = {} must be >= 1 and <= 1e8",
                    contact_iter);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "sleep") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere sleep", error);
+      sleep_steps = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (sleep_steps < 0 || sleep_steps > 100000000)
+        error->all(FLERR, iarg + 1,
+                   "Fix nve/hardsphere sleep = {} must be >= 0 (0: never) and <= 1e8 steps",
+                   sleep_steps);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "sleep_speed") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere sleep_speed", error);
+      sleep_speed = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(sleep_speed >= 0.0) || !std::isfinite(sleep_speed))
+        error->all(FLERR, iarg + 1,
+                   "Fix nve/hardsphere sleep_speed = {} must be >= 0 (0: automatic)", sleep_speed);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "capture") == 0) {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix nve/hardsphere capture", error);
       capture = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -244,7 +259,7 @@ FixNVEHardsphere::FixNVEHardsphere(LAMMPS *lmp, int narg, char **arg) :
   energy_global_flag = 1;
   thermo_energy = 1;
   vector_flag = 1;
-  size_vector = 18;
+  size_vector = 19;
   global_freq = 1;
   extvector = 0;
   virial_global_flag = 1;
@@ -348,6 +363,8 @@ void FixNVEHardsphere::init()
   p.contact_tol = contact_tol;
   p.contact_iter = contact_iter;
   p.capture = capture;
+  p.sleep_steps = sleep_steps;
+  p.sleep_speed = sleep_speed;
   engine->set_params(p);
   contact_warned = false;
   engine->set_coeffs(&pair->table());
@@ -531,6 +548,7 @@ void FixNVEHardsphere::reset_dt()
                "Fix nve/hardsphere needs a positive time step (timestep = {}): collisions are "
                "predicted forward in time",
                update->dt);
+  engine->wake_all();
   engine->invalidate();
   epoch_reset = true;
   dtv = update->dt;
@@ -568,7 +586,8 @@ void FixNVEHardsphere::setup(int vflag)
     engine->set_params(p);
   }
   // each run starts its predictions afresh (so that a run continued from a restart file
-  // repeats the uninterrupted one exactly)
+  // repeats the uninterrupted one exactly), with every group of enduring contacts awake
+  engine->wake_all();
   engine->invalidate();
   epoch_reset = true;
   if (parallel_mode == DOMAIN) {
@@ -1529,6 +1548,7 @@ void FixNVEHardsphere::initial_integrate(int vflag)
   contact_stats[1] = static_cast<double>(st.groups);
   contact_stats[2] = st.contact_sweeps;
   contact_stats[3] = st.contact_residual;
+  contact_stats[4] = static_cast<double>(st.sleeping);
   captures_total += static_cast<double>(st.captures);
   if (contacts) fill_contact_local();
   if (st.unconverged > 0 && !contact_warned && comm->me == 0) {
@@ -1607,6 +1627,11 @@ void FixNVEHardsphere::fill_accel()
 void FixNVEHardsphere::fill_contact_local()
 {
   const auto &rec = engine->contact_records();
+  const double scale = 1.0 / (dtv * force->ftm2v);
+  // (a bed asleep keeps its records: nothing to do)
+  if (engine->records_version() == contact_local_version && scale == contact_local_scale) return;
+  contact_local_version = engine->records_version();
+  contact_local_scale = scale;
   const int nrows = comm->me == 0 ? static_cast<int>(rec.size()) : 0;
   if (nrows > contact_local_max) {
     contact_local_max = nrows;
@@ -1614,7 +1639,6 @@ void FixNVEHardsphere::fill_contact_local()
     memory->create(contact_local, contact_local_max, size_local_cols,
                    "nve/hardsphere:contact_local");
   }
-  const double scale = 1.0 / (dtv * force->ftm2v);
   for (int r = 0; r < nrows; r++) {
     const auto &c = rec[r];
     double *row = contact_local[r];
@@ -1724,7 +1748,7 @@ double FixNVEHardsphere::compute_scalar()
 
 double FixNVEHardsphere::compute_vector(int n)
 {
-  const double values[18] = {step_stats[0],
+  const double values[19] = {step_stats[0],
                              totals[0],
                              step_stats[1],
                              totals[1],
@@ -1741,8 +1765,9 @@ double FixNVEHardsphere::compute_vector(int n)
                              contact_stats[1],
                              contact_stats[2],
                              contact_stats[3],
-                             captures_total};
-  return (n >= 0 && n < 18) ? values[n] : 0.0;
+                             captures_total,
+                             contact_stats[4]};
+  return (n >= 0 && n < 19) ? values[n] : 0.0;
 }
 
 void FixNVEHardsphere::add_source(HardSphere::EventSource *s, const std::string &name)
@@ -1783,7 +1808,9 @@ tagint FixNVEHardsphere::tag_of(int s) const
 
 void FixNVEHardsphere::write_restart(FILE *fp)
 {
-  // the continued run starts its predictions afresh at this step: so does this one
+  // the continued run starts its predictions afresh at this step, with every group awake: so
+  // does this one
+  engine->wake_all();
   engine->invalidate();
   epoch_reset = true;
   // a version mark (negative: the totals, which files without it start with, are counts), the

@@ -14,6 +14,7 @@ FixStyle(nve/hardsphere,FixNVEHardsphere);
 
 #include "fix.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -83,7 +84,11 @@ class FixNVEHardsphere : public Fix {
   bool contacts;
   double contact_gap, contact_speed, contact_tol;
   int contact_iter, capture;
-  double contact_stats[4];    // contacts, groups, sweeps, residual of the last step
+  int sleep_steps = 10;        // steps at rest before a group of enduring contacts sleeps
+  double sleep_speed = 0.0;    // 0: ten times the solve's tolerance
+  uint64_t contact_local_version = ~0ULL;    // engine records the local array was filled from
+  double contact_local_scale = 0.0;
+  double contact_stats[5];    // contacts, groups, sweeps, residual, spheres asleep (last step)
   double captures_total;
   bool contact_warned;    // a group did not converge in this run (warned once)
   void fill_accel();

@@ -221,6 +221,7 @@ void EventEngine::link(int i)
     const int mk[3] = {-kk[0], -kk[1], -kk[2]};
     const int pi = static_cast<int>(nb_[i].size()), pj = static_cast<int>(nb_[j].size());
     HS_PREFETCH(&sp_[j]);    // for the predictions that follow
+    if (nasleep_ > 0 && (asleep_[i] || asleep_[j])) border_dirty_ = true;
     nb_[i].push_back({j, pj, pack_image(kk)});
     nb_[j].push_back({i, pi, pack_image(mk)});
   });
@@ -685,6 +686,10 @@ void EventEngine::collide(int i, StepStats &st)
     std::swap(a, b);
     img = negate_image(img);
   }
+  // a sphere that meets a sleeping group wakes it (the impact is then resolved over it)
+  if (nasleep_ > 0)
+    for (int k : {a, b})
+      if (asleep(k)) wake_island(asleep_[k] - 1, t, nullptr, nullptr, st);
   // the neighbours of both, whose states the predictions below read, are fetched meanwhile
   for (const Neighbour &e : nb_[a]) HS_PREFETCH(&sp_[e.j]);
   for (const Neighbour &e : nb_[b]) HS_PREFETCH(&sp_[e.j]);
@@ -1187,6 +1192,18 @@ void EventEngine::rebase(double t, StepStats &st)
         moved = true;
       }
       if (!moved && vi[0] == vo[0] && vi[1] == vo[1] && vi[2] == vo[2]) continue;
+      if (asleep(i)) {
+        // a sleeping sphere was handed out held (its forces' half kick off): the caller's two
+        // half kicks bring it back to that; anything else (moved, a new velocity) wakes it
+        bool held = !moved;
+        const bool has_a = accel.size() == 3 * static_cast<size_t>(n);
+        for (int d = 0; d < 3 && held; d++) {
+          const double a = has_a ? accel[3 * i + d] : 0.0;
+          held = std::fabs(vi[d] - vo[d] - a * T_) <= 1e-9 * (gabs_ + std::fabs(a)) * T_ + 1e-300;
+        }
+        if (held) continue;
+        wake_req_.push_back(asleep_[i] - 1);
+      }
       dirty_.push_back(i);
       if (moved) {
         for (int d = 0; d < 3; d++) {
@@ -1230,7 +1247,15 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     if (!scripted_.empty() && scripted_.size() != static_cast<size_t>(n)) clear_scripts();
   }
   if (need_fresh(T, g, t0)) {
+    // sleeping groups survive a fresh start of the predictions when nothing they rest on
+    // changed (their spheres are then only taken off the queue again)
+    if (nasleep_ > 0 && !(sp_.size() == static_cast<size_t>(n) && islands_valid(T, g)))
+      drop_islands(memo_);
     start_fresh(T, g, t0);
+    if (nasleep_ > 0) {
+      sleepers_cleared_ = false;
+      border_dirty_ = true;
+    }
     st.reinit = true;
   } else
     rebase(tend_, st);
@@ -1286,6 +1311,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   for (int i = 0; i < n; i++) {
     double *xi = &x[3 * i], *vi = &v[3 * i];
     state_at(i, tend, xi, vi);
+    if (asleep(i)) copy3(&x0_[3 * i], xi);    // (back where it is held, to the last bit)
     if (any_excl_ || !kicked_.empty()) {
       if (i < static_cast<int>(kicked_.size()) && kicked_[i]) {
         // the solve's kick comes off: the velocity at the step end (before the caller's half
@@ -1310,6 +1336,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     // continue from what was handed out (the solve's kick off), re-anchored there
     std::vector<int> moved;
     for (int i = 0; i < n; i++) {
+      if (asleep(i)) continue;    // (held again at the next step's start)
       const bool kicked = i < static_cast<int>(kicked_.size()) && kicked_[i];
       if (kicked) {
         advance(i, tend);
@@ -1557,6 +1584,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
       for (int d = 0; d < 3; d++) dx[d] = xj[d] + off[d] - xi[d];
       const double gap = std::sqrt(dot3(dx, dx)) - radius[i] - radius[j];
       if (gap > wtol * std::min(radius[i], radius[j])) continue;
+      if (asleep(j)) wake_island(asleep_[j] - 1, t, nullptr, nullptr, st);
       visit(j);
       touching.push_back({i, j, e.img});
     }
@@ -1736,6 +1764,214 @@ void EventEngine::set_contact_memory(const std::vector<ContactRecord> &m)
   }
 }
 
+/* ----------------------------------------------------------------------
+   sleeping groups
+------------------------------------------------------------------------- */
+
+// A group of enduring contacts whose spheres have stayed still for sleep_steps steps among
+// still sources sleeps: each step its spheres are held where they are (the drift of a held
+// sphere, v - g T / 2 from its place, brings it back there at the step's end), its contacts
+// keep the impulses of their last solve (tallied as before), and it takes no solve and no
+// predictions (sleepers never meet each other, and the awake spheres next to them predict their
+// pairs with them again each step). An event with an awake sphere, an awake sphere touching it
+// at a step start, a change by the caller (moved, a new velocity or spin, other forces), a
+// source that starts moving, or a change of what it rests on wakes the whole group.
+
+double EventEngine::sleep_speed(double vc) const
+{
+  return params_.sleep_speed > 0.0 ? params_.sleep_speed : 10.0 * params_.contact_tol * vc;
+}
+
+bool EventEngine::islands_valid(double T, const double *g) const
+{
+  if (asleep_.size() != static_cast<size_t>(n) || island_sources_.size() != sources_.size())
+    return false;
+  for (size_t k = 0; k < sources_.size(); k++)
+    if (island_sources_[k] != sources_[k]) return false;
+  if (T != island_T_) return false;
+  for (int d = 0; d < 3; d++)
+    if ((g ? g[d] : 0.0) != island_g_[d]) return false;
+  const EngineParams &p = params_, &q = island_params_;
+  if (p.contacts != q.contacts || p.spin != q.spin || p.contact_gap != q.contact_gap ||
+      p.contact_tol != q.contact_tol || p.contact_speed != q.contact_speed ||
+      p.sleep_steps != q.sleep_steps || p.sleep_speed != q.sleep_speed || !p.contacts ||
+      p.sleep_steps <= 0)
+    return false;
+  if (coeffs_) {
+    const CoeffTable &c = *coeffs_;
+    size_t m = 0;
+    for (const std::vector<double> *t : {&c.en, &c.et, &c.mu, &c.roll, &c.twist}) {
+      if (m + t->size() > island_coeffs_.size()) return false;
+      for (double x : *t)
+        if (!(x == island_coeffs_[m++]) && !(std::isinf(x) && std::isinf(island_coeffs_[m - 1])))
+          return false;
+    }
+    if (m != island_coeffs_.size()) return false;
+  }
+  for (const Island &isl : islands_) {
+    if (isl.awake) continue;
+    for (size_t q2 = 0; q2 < isl.spheres.size(); q2++) {
+      const int i = isl.spheres[q2];
+      if (i >= n || tag[i] != isl.tags[q2] || radius[i] != rprev_[i] || mass[i] != mprev_[i] ||
+          type[i] != tprev_[i] || mask[i] != maskprev_[i])
+        return false;
+    }
+  }
+  return true;
+}
+
+// Every sleeping group wakes; its contacts go to the warm-start memory 'into'. The caller
+// starts the predictions afresh (or gives the spheres their states).
+void EventEngine::drop_islands(std::map<CKey, Memo> &into)
+{
+  for (Island &isl : islands_) {
+    if (isl.awake) continue;
+    for (const Held &h : isl.held) {
+      Memo &m = into[h.key];
+      copy3(h.c.P, m.P);
+      copy3(h.c.M, m.M);
+      m.captured = false;
+    }
+    for (int i : isl.spheres)
+      if (i < static_cast<int>(quiet_.size())) quiet_[i] = 0;
+  }
+  islands_.clear();
+  asleep_.clear();
+  border_.clear();
+  wake_req_.clear();
+  nasleep_ = 0;
+  records_dirty_ = true;
+}
+
+void EventEngine::wake_all()
+{
+  if (nasleep_ == 0) return;
+  drop_islands(memo_);
+  fresh_ = true;
+}
+
+// Sphere i has no events (asleep).
+void EventEngine::clear_predictions(int i)
+{
+  pt_[i] = 1e300;
+  pj_[i] = -1;
+  sp_[i].texit = 1e300;
+  for (int s = 0; s < ns_; s++) st_[static_cast<size_t>(i) * ns_ + s] = 1e300;
+  update_key(i);
+}
+
+// Island k wakes at time t: at the step start (old: its contacts join the warm start there,
+// its spheres take the caller's states and join the solve), or within the step (its held
+// trajectories stand for the rest of the step with its contacts held, and it is predicted).
+void EventEngine::wake_island(int k, double t, std::map<CKey, Memo> *old, std::vector<int> *woken,
+                              StepStats &st)
+{
+  Island &isl = islands_[k];
+  if (isl.awake) return;
+  isl.awake = true;
+  for (const Held &h : isl.held) {
+    Memo &m = old ? (*old)[h.key] : memo_[h.key];
+    copy3(h.c.P, m.P);
+    copy3(h.c.M, m.M);
+    m.captured = false;
+    if (old) continue;
+    exclude(h.i, h.j, h.img);
+    if (h.j >= 0) exclude(h.j, h.i, negate_image(h.img));
+  }
+  for (int i : isl.spheres) {
+    asleep_[i] = 0;
+    quiet_[i] = 0;
+    nasleep_--;
+    st.woken++;
+    if (old) {
+      if (sp_[i].t != t) {    // (else the caller moved it: rebase took its state)
+        advance(i, t);
+        copy3(&v[3 * i], sp_[i].v);
+      }
+      count_[i]++;
+      woken->push_back(i);
+    }
+  }
+  if (!old) {
+    for (int i : isl.spheres) predict_shell(i, t);
+    for (int i : isl.spheres) {
+      for (int s = 0; s < ns_; s++) predict_source(i, s, t);
+      predict_pairs(i, t, -1, 0);
+      update_key(i);
+    }
+  }
+  border_dirty_ = true;
+  records_dirty_ = true;
+  if (nasleep_ == 0) {
+    islands_.clear();
+    asleep_.clear();
+    border_.clear();
+  }
+}
+
+// At the step start t (contact_phase): the sleeping groups are held for this step, or woken.
+void EventEngine::sleep_phase(double t, std::map<CKey, Memo> &old, std::vector<int> &woken,
+                              StepStats &st)
+{
+  if (nasleep_ == 0) {
+    wake_req_.clear();
+    return;
+  }
+  const double T = T_;
+  bool still = params_.sleep_steps > 0;
+  for (const EventSource *src : sources_) still = still && src->still_after(epoch_ + t);
+  const bool has_accel = accel.size() == 3 * static_cast<size_t>(n);
+  std::vector<char> req(islands_.size(), 0);
+  for (int k : wake_req_) req[k] = 1;
+  wake_req_.clear();
+  for (size_t k = 0; k < islands_.size() && nasleep_ > 0; k++) {
+    Island &isl = islands_[k];
+    if (isl.awake) continue;
+    bool wake = !still || req[k];
+    for (size_t q = 0; q < isl.spheres.size() && !wake; q++) {
+      const int i = isl.spheres[q];
+      for (int d = 0; d < 3; d++)
+        if ((has_accel ? accel[3 * i + d] : 0.0) != a0_[3 * i + d] || w[3 * i + d] != 0.0)
+          wake = true;
+    }
+    if (wake) {
+      wake_island(static_cast<int>(k), t, &old, &woken, st);
+      continue;
+    }
+    for (int i : isl.spheres) {
+      Sphere &p = sp_[i];
+      const double *vi = &v[3 * i];
+      const double k0 = dot3(vi, vi);
+      copy3(&x0_[3 * i], p.x);
+      for (int d = 0; d < 3; d++) {
+        p.v[d] = -0.5 * g_[d] * T;
+        kick_[3 * i + d] = 0.5 * (g_[d] + a0_[3 * i + d]) * T;
+      }
+      p.t = t;
+      kicked_[i] = 1;
+      const double de = 0.5 * mass[i] * (k0 - dot3(p.v, p.v));
+      st.dissipated += de;
+      st.contact_dissipated += de;
+    }
+    for (const Held &h : isl.held) {
+      if (h.j >= 0) {
+        if (owned[h.i]) add_contact_virial(h.c, h.c.ra + h.c.rb + h.c.gap, st);
+      } else
+        sources_[-1 - h.j]->contact_impulse(static_cast<int>(h.img), h.c.P);
+    }
+    st.contacts += static_cast<int64_t>(isl.held.size());
+    st.wall_contacts += isl.wall_contacts;
+    st.groups++;
+  }
+  st.sleeping = nasleep_;
+  if (nasleep_ > 0 && !sleepers_cleared_) {
+    for (const Island &isl : islands_)
+      if (!isl.awake)
+        for (int i : isl.spheres) clear_predictions(i);
+    sleepers_cleared_ = true;
+  }
+}
+
 // The contact solve at the step start t: find the enduring contacts, solve each connected
 // group, and kick its spheres (Moreau-Jean, theta = 1: the end velocity v = v_free + P / m
 // satisfies the contact laws, and the drift covers T v exactly: the spheres start it at
@@ -1746,10 +1982,14 @@ void EventEngine::contact_phase(double t, StepStats &st)
   const double T = T_;
   std::map<CKey, Memo> old;
   old.swap(memo_);
-  records_.clear();
   if (excl_.size() < static_cast<size_t>(n)) excl_.resize(n);
   kicked_.assign(n, 0);
   kick_.assign(3 * static_cast<size_t>(n), 0.0);
+  if (quiet_.size() != static_cast<size_t>(n)) quiet_.assign(n, 0);
+  // the sleeping groups held (or woken) first
+  std::vector<int> woken;
+  sleep_phase(t, old, woken, st);
+  const size_t last_awake_records = awake_records_;
   const bool has_accel = accel.size() == 3 * static_cast<size_t>(n);
   double amax = 0.0;
   if (has_accel)
@@ -1762,21 +2002,42 @@ void EventEngine::contact_phase(double t, StepStats &st)
   // states at t
   std::vector<double> xs(3 * static_cast<size_t>(n)), vs(3 * static_cast<size_t>(n));
   for (int i = 0; i < n; i++) state_at(i, t, &xs[3 * i], &vs[3 * i]);
-
-  struct Cand {
-    CKey key;
-    ContactPoint c;
-    double gap;    // the true gap
-    int i, j;      // spheres (j < 0: source -1 - j)
-    int64_t img;
-  };
-  std::vector<Cand> cand;
   const double gtol = params_.contact_gap;
+  // an awake sphere that touches a sleeping one wakes its group (and so on)
+  if (nasleep_ > 0) {
+    std::vector<int> look;
+    for (int i = 0; i < n; i++)
+      if (!asleep(i)) look.push_back(i);
+    for (size_t q = 0; q < look.size() && nasleep_ > 0; q++) {
+      const int i = look[q];
+      for (const Neighbour &e : nb_[i]) {
+        const int j = e.j;
+        if (!asleep(j)) continue;
+        double off[3], dx[3];
+        offset(e.img, off);
+        for (int d = 0; d < 3; d++) dx[d] = xs[3 * j + d] + off[d] - xs[3 * i + d];
+        const double sigma = radius[i] + radius[j];
+        if (std::sqrt(dot3(dx, dx)) - sigma > 0.5 * gtol * sigma) continue;
+        const size_t w0 = woken.size();
+        wake_island(asleep_[j] - 1, t, &old, &woken, st);
+        for (size_t m = w0; m < woken.size(); m++) {
+          const int k = woken[m];
+          state_at(k, t, &xs[3 * k], &vs[3 * k]);
+          look.push_back(k);
+        }
+      }
+    }
+    // (woken at the start of the step by the caller or a source: their states too)
+    for (int k : woken) state_at(k, t, &xs[3 * k], &vs[3 * k]);
+  }
+
+  std::vector<Cand> cand;
   for (int i = 0; i < n; i++) {
+    if (asleep(i)) continue;
     const double *xi = &xs[3 * i], *vi = &vs[3 * i];
     for (const Neighbour &e : nb_[i]) {
       const int j = e.j;
-      if (!first(i, j)) continue;
+      if (!first(i, j) || asleep(j)) continue;
       const double sigma = radius[i] + radius[j];
       double off[3];
       offset(e.img, off);
@@ -1845,10 +2106,20 @@ void EventEngine::contact_phase(double t, StepStats &st)
       }
     }
   }
-  if (cand.empty()) return;
+  if (!cand.empty()) solve_phase(t, cand, old, xs, vs, vc, st);
+  finish_phase(t, woken, last_awake_records, cand.size(), st);
+}
+
+void EventEngine::solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, Memo> &old,
+                              const std::vector<double> &xs, const std::vector<double> &vs,
+                              double vc, StepStats &st)
+{
+  const double T = T_;
+  const bool has_accel = accel.size() == 3 * static_cast<size_t>(n);
   std::sort(cand.begin(), cand.end(), [](const Cand &a, const Cand &b) {
     return a.key < b.key;
   });
+  records_.clear();
 
   // bodies (spheres with an enduring contact) and groups (union-find over pair contacts)
   std::vector<int> body_of(n, -1), sphere_of;
@@ -1926,17 +2197,89 @@ void EventEngine::contact_phase(double t, StepStats &st)
         return height[a] > height[b];
       });
   }
-  for (std::vector<int> &g : groups) {
+  std::vector<char> converged(groups.size(), 1);
+  for (size_t gi = 0; gi < groups.size(); gi++) {
+    const std::vector<int> &g = groups[gi];
     const ContactSolveResult r = solve_contacts(bodies, cps, g, T, tol, params_.contact_iter);
     st.contact_sweeps = std::max(st.contact_sweeps, r.iterations);
     st.contact_residual = std::max(st.contact_residual, r.residual);
     if (!r.converged) {
       if (st.unconverged == 0) st.unconverged_tag = cand[g[0]].key.a;
       st.unconverged++;
+      converged[gi] = 0;
     }
   }
   st.groups += static_cast<int64_t>(groups.size());
   st.contacts += static_cast<int64_t>(cand.size());
+
+  // sleeping: a solved group whose spheres have all been slower than the sleep speed for
+  // sleep_steps steps (ending this one) sleeps from here on, at rest
+  const size_t first_island = islands_.size();
+  if (params_.sleep_steps > 0) {
+    const double vsl = sleep_speed(vc);
+    for (int i = 0; i < n; i++)
+      if (body_of[i] < 0) quiet_[i] = 0;
+    for (int b = 0; b < nb; b++) {
+      const int i = sphere_of[b];
+      const ContactBody &B = bodies[b];
+      const bool q =
+          std::sqrt(dot3(B.v, B.v)) <= vsl && std::sqrt(dot3(B.w, B.w)) * radius[i] <= vsl;
+      quiet_[i] = q ? std::min(quiet_[i] + 1, 1 << 30) : 0;
+    }
+    bool still = true;
+    for (const EventSource *src : sources_) still = still && src->still_after(epoch_ + t);
+    std::vector<int> members;
+    std::vector<char> seen(still ? nb : 0, 0);
+    for (size_t gi = 0; gi < groups.size() && still; gi++) {
+      if (!converged[gi]) continue;
+      members.clear();
+      bool ready = true;
+      for (int k : groups[gi])
+        for (int b : {cps[k].a, cps[k].b}) {
+          if (b < 0 || seen[b]) continue;
+          seen[b] = 1;
+          members.push_back(b);
+          ready = ready && quiet_[sphere_of[b]] >= params_.sleep_steps;
+        }
+      if (!ready) continue;
+      if (nasleep_ == 0) {    // what the islands rest on (a change wakes them all)
+        islands_.clear();
+        asleep_.assign(n, 0);
+        x0_.assign(3 * static_cast<size_t>(n), 0.0);
+        a0_.assign(3 * static_cast<size_t>(n), 0.0);
+        island_sources_.assign(sources_.begin(), sources_.end());
+        island_T_ = T;
+        copy3(g_, island_g_);
+        island_params_ = params_;
+        island_coeffs_.clear();
+        if (coeffs_)
+          for (const std::vector<double> *c :
+               {&coeffs_->en, &coeffs_->et, &coeffs_->mu, &coeffs_->roll, &coeffs_->twist})
+            island_coeffs_.insert(island_coeffs_.end(), c->begin(), c->end());
+      }
+      islands_.emplace_back();
+      Island &isl = islands_.back();
+      const int id = static_cast<int>(islands_.size());
+      for (int b : members) {
+        const int i = sphere_of[b];
+        isl.spheres.push_back(i);
+        isl.tags.push_back(tag[i]);
+        copy3(&xs[3 * i], &x0_[3 * i]);
+        for (int d = 0; d < 3; d++) {
+          a0_[3 * i + d] = has_accel ? accel[3 * i + d] : 0.0;
+          bodies[b].v[d] = bodies[b].w[d] = 0.0;    // (at rest: the kicks below hold it)
+        }
+        asleep_[i] = id;
+        nasleep_++;
+      }
+      for (int k : groups[gi]) {
+        isl.held.push_back({cand[k].key, cand[k].i, cand[k].j, cand[k].img, cps[k]});
+        if (cand[k].j < 0) isl.wall_contacts++;
+      }
+      border_dirty_ = true;
+      records_dirty_ = true;
+    }
+  }
 
   // the kicks: the drift starts at v - g T / 2 (the spin takes its end value at once)
   for (int b = 0; b < nb; b++) {
@@ -1996,14 +2339,82 @@ void EventEngine::contact_phase(double t, StepStats &st)
         std::sqrt(dot3(pt, pt)) >= cp.mu * pn * (1.0 - 1e-9) && pn > 0.0;
     records_.push_back(r);
   }
-  // the kicked spheres predicted again (after all of them changed)
-  for (int b = 0; b < nb; b++) predict_shell(sphere_of[b], t);
+  // the new islands' own records (their contacts were listed in the order found)
+  if (first_island < islands_.size()) {
+    std::map<CKey, size_t> at;
+    for (size_t k = 0; k < cand.size(); k++) at[cand[k].key] = k;
+    for (size_t k = first_island; k < islands_.size(); k++)
+      for (const Held &h : islands_[k].held) islands_[k].records.push_back(records_[at[h.key]]);
+  }
+  // the kicked spheres predicted again (after all of them changed); those that fell asleep
+  // have no events (a shell about where they are held)
   for (int b = 0; b < nb; b++) {
     const int i = sphere_of[b];
+    if (!asleep(i)) {
+      predict_shell(i, t);
+      continue;
+    }
+    double d[3];
+    for (int q = 0; q < 3; q++) d[q] = x0_[3 * i + q] - c_[3 * i + q];
+    const double hop = 0.25 * (gabs_ + std::sqrt(dot3(&a0_[3 * i], &a0_[3 * i]))) * T * T;
+    if (std::sqrt(dot3(d, d)) + hop >= 0.5 * delta_) rebuild(i, t, st);
+    clear_predictions(i);
+  }
+  for (int b = 0; b < nb; b++) {
+    const int i = sphere_of[b];
+    if (asleep(i)) continue;
     for (int s = 0; s < ns_; s++) predict_source(i, s, t);
     predict_pairs(i, t, -1, 0);
     update_key(i);
   }
+}
+
+void EventEngine::finish_phase(double t, const std::vector<int> &woken, size_t last_awake_records,
+                               size_t ncand, StepStats &st)
+{
+  // spheres woken at the step start that joined no contact: predicted now
+  for (int i : woken)
+    if (!kicked_[i] && !asleep(i)) predict_shell(i, t);
+  for (int i : woken)
+    if (!kicked_[i] && !asleep(i)) {
+      for (int s = 0; s < ns_; s++) predict_source(i, s, t);
+      predict_pairs(i, t, -1, 0);
+      update_key(i);
+    }
+  // the awake neighbours of sleeping spheres predict their pairs with them again (held, the
+  // sleepers start a new drift each step)
+  if (nasleep_ > 0) {
+    if (border_dirty_) {
+      border_.clear();
+      std::vector<char> mark(n, 0);
+      for (const Island &isl : islands_)
+        if (!isl.awake)
+          for (int i : isl.spheres)
+            for (const Neighbour &e : nb_[i])
+              if (!asleep(e.j) && !mark[e.j]) {
+                mark[e.j] = 1;
+                border_.push_back(e.j);
+              }
+      std::sort(border_.begin(), border_.end());
+      border_dirty_ = false;
+    }
+    for (int j : border_)
+      if (!asleep(j) && !kicked_[j]) {
+        predict_pairs(j, t, -1, 0);
+        update_key(j);
+      }
+  }
+  // the contact records: this step's awake contacts, then the islands' (kept as they are while
+  // nothing changes)
+  if (ncand > 0 || last_awake_records > 0 || records_dirty_) {
+    if (ncand == 0) records_.clear();
+    awake_records_ = records_.size();
+    for (const Island &isl : islands_)
+      if (!isl.awake) records_.insert(records_.end(), isl.records.begin(), isl.records.end());
+    records_version_++;
+    records_dirty_ = false;
+  }
+  st.sleeping = nasleep_;
 }
 
 }    // namespace HardSphere

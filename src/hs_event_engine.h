@@ -47,6 +47,7 @@
 #ifndef HS_EVENT_ENGINE_H
 #define HS_EVENT_ENGINE_H
 
+#include "hs_contact_solve.h"
 #include "hs_event_queue.h"
 #include "hs_shell_grid.h"
 #include "hs_small_list.h"
@@ -114,6 +115,11 @@ struct EngineParams {
   int capture = 2;               // collisions of one contact in one step that make it endure
   bool lanes = true;             // pair predictions two neighbours at a time (SSE2), the
                                  // same bits as one at a time (false: for tests)
+  // sleeping: a solved group whose spheres all stayed slower than sleep_speed (0: ten times the
+  // solve's tolerance) for sleep_steps steps in a row, among sources that all stay still, is
+  // held where it is (no solve, no predictions) until something touches it (0: never)
+  int sleep_steps = 10;
+  double sleep_speed = 0.0;
 };
 
 struct StepStats {
@@ -145,6 +151,8 @@ struct StepStats {
   double contact_residual = 0.0;    // largest final residual of a group (velocity)
   int64_t unconverged = 0;          // groups that reached contact_iter sweeps
   int64_t unconverged_tag = -1;     //   the smallest atom ID of the first of them
+  int64_t sleeping = 0;             // spheres asleep (held without solve or predictions)
+  int64_t woken = 0;                // spheres woken in this step
   double contact_dissipated =
       0.0;    // kinetic energy lost by the solve and captures (in dissipated)
 };
@@ -167,8 +175,8 @@ struct SourcePoint {
   double vwall[3] = {0, 0, 0};    // the source's material velocity at the contact point, as its
                                   // mean over the step (so that the gap at the step end is exact)
   double mu = std::numeric_limits<double>::infinity();
-  bool rough = false;    // tangential impulses
-  double en = 1.0;       // normal restitution of a collision with it
+  bool rough = false;                // tangential impulses
+  double en = 1.0;                   // normal restitution of a collision with it
   double roll = 0.0, twist = 0.0;    // rolling and twisting resistance coefficients
   double wwall[3] = {0, 0, 0};       // the source's angular velocity
 };
@@ -245,6 +253,9 @@ class EventSource {
   virtual void contact_impulse(int /*which*/, const double * /*J*/) {}
   // A bound of the acceleration of the source's surfaces (0: still or uniform motion).
   virtual double accel_bound() const { return 0.0; }
+  // Whether no surface of the source moves (or spins) at any time from absolute time t on
+  // (groups of enduring contacts may then sleep).
+  virtual bool still_after(double /*t*/) const { return false; }
   // Apply the contact of sphere i at time t; x, v, w are lab values and v, w are updated.
   virtual SourceResult resolve(int i, double t, int which, const double *x, double *v, double *w,
                                double mass, double radius, const SourceContact &c) = 0;
@@ -401,6 +412,12 @@ class EventEngine {
     bool sliding;
   };
   const std::vector<ContactRecord> &contact_records() const { return records_; }
+  // changes whenever contact_records() may have changed
+  uint64_t records_version() const { return records_version_; }
+  // Sleeping groups wake (their contacts go to the warm-start memory): a run starts, a restart
+  // file is written, the step changes.
+  void wake_all();
+  int64_t sleeping() const { return nasleep_; }
   // The warm-start memory (restart files): the contacts of the last step with their impulses
   void set_contact_memory(const std::vector<ContactRecord> &m);
 
@@ -618,6 +635,56 @@ class EventEngine {
   void exclude(int i, int j, int64_t img);
   void release(int i);    // sphere i's trajectory changed: its contacts are collisions again
   void contact_phase(double t, StepStats &st);
+  struct Cand {    // a contact found at the step start
+    CKey key;
+    ContactPoint c;
+    double gap;    // the true gap
+    int i, j;      // spheres (j < 0: source -1 - j)
+    int64_t img;
+  };
+  void solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, Memo> &old,
+                   const std::vector<double> &xs, const std::vector<double> &vs, double vc,
+                   StepStats &st);
+  void finish_phase(double t, const std::vector<int> &woken, size_t last_awake_records,
+                    size_t ncand, StepStats &st);
+  // sleeping groups (EngineParams::sleep_steps)
+  struct Held {    // a contact of a sleeping group, as its last solve left it
+    CKey key;
+    int i, j;    // spheres (j < 0: source -1 - j)
+    int64_t img;
+    ContactPoint c;
+  };
+  struct Island {
+    std::vector<int> spheres;
+    std::vector<int64_t> tags;
+    std::vector<Held> held;
+    std::vector<ContactRecord> records;
+    double virial[6] = {0, 0, 0, 0, 0, 0};
+    int64_t wall_contacts = 0;
+    bool awake = false;
+  };
+  std::vector<Island> islands_;
+  std::vector<int> asleep_;        // per sphere: its island + 1 (0: awake); empty: none asleep
+  std::vector<int> quiet_;         // per sphere: steps in a row slower than the sleep speed
+  std::vector<double> x0_, a0_;    // 3 per sphere asleep: where it is held, its forces per mass
+  std::vector<int> border_;        // awake spheres with a sleeping neighbour
+  std::vector<int> wake_req_;      // islands the caller disturbed (rebase)
+  std::vector<const EventSource *> island_sources_;    // the sources the islands lie among
+  std::vector<double> island_coeffs_;                  // the coefficients they were solved with
+  double island_T_ = 0.0, island_g_[3] = {0, 0, 0};
+  EngineParams island_params_;
+  int64_t nasleep_ = 0;
+  bool border_dirty_ = false, sleepers_cleared_ = false, records_dirty_ = true;
+  uint64_t records_version_ = 0;
+  size_t awake_records_ = 0;    // records_ of the last step's awake contacts
+  bool asleep(int i) const { return nasleep_ > 0 && asleep_[i] != 0; }
+  void sleep_phase(double t, std::map<CKey, Memo> &old, std::vector<int> &woken, StepStats &st);
+  void wake_island(int k, double t, std::map<CKey, Memo> *old, std::vector<int> *woken,
+                   StepStats &st);
+  bool islands_valid(double T, const double *g) const;
+  void drop_islands(std::map<CKey, Memo> &into);
+  void clear_predictions(int i);
+  double sleep_speed(double vc) const;
   bool count_hit(const CKey &k);    // counts a collision; true when it is to be captured
   void capture_source(int i, int s, int which, double t, StepStats &st);
   bool source_point(int i, int s, int which, double t, double h, const double *x, double tol,

@@ -889,4 +889,20 @@ double Wall::penetration(int i, const double *x, double radius, double t)
   return depth;
 }
 
+bool Wall::still_after(double t) const
+{
+  for (const WallSurface &s : surfaces)
+    if (s.spin != 0.0) return false;
+  switch (motion.kind) {
+    case WallMotion::STATIC:
+      return true;
+    case WallMotion::TRANSLATE:
+      return (motion.vel[0] == 0.0 && motion.vel[1] == 0.0 && motion.vel[2] == 0.0) ||
+          t - origin >= motion.tstop;
+    case WallMotion::OSCILLATE:
+      return motion.amplitude == 0.0 || motion.omega == 0.0;
+  }
+  return false;
+}
+
 }    // namespace HardSphere

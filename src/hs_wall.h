@@ -61,8 +61,8 @@ class Wall : public EventSource {
   double en = 1.0, et = 1.0;
   double mu = std::numeric_limits<double>::infinity();    // Coulomb friction (none: no cap)
   double roll = 0.0, twist = 0.0;    // rolling and twisting resistance (enduring contacts)
-  double rest = 1e-4;                                     // rest-height guard h / R
-  double tol = 1e-12;          // contact tolerance of the bounded search, in sphere radii
+  double rest = 1e-4;                // rest-height guard h / R
+  double tol = 1e-12;                // contact tolerance of the bounded search, in sphere radii
   double behind_tol = 1e-9;    // a sphere more than this (in radii) behind a surface is reported
   static constexpr double MIN_HOP = 1e-9;    // rest guard height at least this (in radii)
   const std::vector<int> *mask = nullptr;    // only spheres with (mask[i] & groupbit) collide
@@ -99,6 +99,7 @@ class Wall : public EventSource {
                      SourcePoint *out, int maxout) override;
   bool capturable(int which) const override;
   void contact_impulse(int which, const double *J) override;
+  bool still_after(double t) const override;
   double accel_bound() const override
   {
     return motion.kind == WallMotion::OSCILLATE

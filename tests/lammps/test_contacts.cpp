@@ -322,6 +322,96 @@ TEST_F(ContactTest, ResistanceFromParameterFiles)
     for (const std::string &f : {pot, "bad_" + pot, "odd_" + pot}) std::remove(f.c_str());
 }
 
+// Sleeping (sleep N, default 10): a group whose spheres stay still for N steps among still
+// walls is held without a solve or predictions, its contact forces still tallied; an impact, a
+// force, a moving wall or a new run wakes it, and the run then goes on as without sleeping
+// (to round-off: the sleepers' residual speeds, below the solve's tolerance, are taken as zero).
+// A restart file continues a sleeping bed to the last bit.
+TEST_F(ContactTest, SleepingGroupsHoldAndWake)
+{
+  // a column of three and a single sphere on a floor, a ball falling onto the column at t = 2.45
+  auto scene = [&](const std::string &sleep, const std::vector<std::string> &extra) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 12",
+              "create_box 1 b"});
+    for (const char *at : {"0 0 0.5", "0 0 1.5", "0 0 2.5", "1.5 0 0.5", "0.2 0.1 6.5"})
+      command(std::string("create_atoms 1 single ") + at + " units box");
+    unit_spheres();
+    commands({"pair_coeff 1 1 0.5 0.5 0.5",
+              "fix hs all nve/hardsphere gravity 0 0 -1 contact yes sleep " + sleep,
+              "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.5",
+              "fix side all wall/hardsphere 0.5 0.5 box -3 3 -3 3 NULL NULL", "timestep 0.01",
+              "compute rot all erotate/sphere", "thermo_style custom step ke c_rot pe",
+              "thermo_modify norm no"});
+    commands(extra);
+  };
+  scene("10", {"run 200"});
+  EXPECT_EQ(fixvec("hs", 19), 4.0);    // (the falling ball is not in contact)
+  EXPECT_EQ(fixvec("hs", 16), 0.0);    // no solve
+  EXPECT_EQ(fixvec("hs", 14), 4.0);    // its contacts still held and reported
+  EXPECT_NEAR(-fixvec("floor", 5), 4.0, 1e-12);
+  EXPECT_NEAR(contact_force(1, 2), 2.0, 1e-12);
+  auto s = global_state(lmp);
+  for (int k = 0; k < 4; k++) {
+    EXPECT_NEAR(s[9 * k + 2], k == 3 ? 0.5 : 0.5 + k, 1e-12) << k;
+    for (int d = 3; d < 9; d++) EXPECT_LT(std::fabs(s[9 * k + d]), 1e-14) << k << " " << d;
+  }
+  const double e0 = value("ke+c_rot+pe+f_hs[7]");
+  command("run 400");    // the ball knocks the column over
+  EXPECT_LT(fixvec("hs", 19), 4.0);
+  EXPECT_NEAR(value("ke+c_rot+pe+f_hs[7]"), e0, 1e-12 * std::fabs(e0));
+  const auto woken = global_state(lmp);
+  scene("0", {"run 200", "run 400"});
+  EXPECT_EQ(fixvec("hs", 19), 0.0);
+  EXPECT_LT(max_abs_diff(global_state(lmp), woken), 1e-8);
+
+  // within one run (a new run wakes every group itself): a change at step 150 wakes the group
+  // it touches, and the run goes on as without sleeping
+  auto wake_by = [&](const std::vector<std::string> &change, int asleep_after) {
+    std::vector<std::string> run = change;
+    run.push_back("fix asleep all vector 1 f_hs[19]");    // (one entry per step from step 1)
+    run.push_back("run 200");
+    scene("10", run);
+    EXPECT_EQ(value("f_asleep[140]"), 4.0);
+    EXPECT_EQ(value("f_asleep[200]"), asleep_after);
+    const auto woke = global_state(lmp);
+    scene("0", run);
+    EXPECT_LT(max_abs_diff(global_state(lmp), woke), 1e-8);
+    return woke;
+  };
+  // a force (sphere 2 pushed sideways: the column wakes, sphere 4 sleeps on)
+  auto s2 = wake_by(
+      {"group two id 2", "variable f equal (step>150)*0.3", "fix push two addforce v_f 0 0"}, 1.0);
+  EXPECT_GT(s2[9 + 3], 0.01);
+  // another fix's change of a velocity (fix momentum takes the falling ball's momentum off it
+  // and sphere 4, which it launches)
+  auto s4 = wake_by({"group pair id 4 5", "fix mom pair momentum 150 linear 1 1 1"}, 3.0);
+  EXPECT_GT(s4[27 + 2], 0.6);
+
+  // a moving wall anywhere keeps every group awake; one that has stopped does not
+  scene("10",
+        {"fix lid all wall/hardsphere 0.5 0.5 plane 0 0 11 0 0 -1 translate 0 0 -0.01 stop time 2",
+         "run 150"});
+  EXPECT_EQ(fixvec("hs", 19), 0.0);
+  command("run 70");    // (stopped at step 200, asleep 10 steps later)
+  EXPECT_EQ(fixvec("hs", 19), 4.0);
+
+  // a restart file written while asleep continues to the last bit
+  const std::string file = "hs_contact_sleep_" + std::to_string(nprocs()) + ".rst";
+  scene("10", {"run 150", "write_restart " + file, "run 200"});
+  const auto straight = global_state(lmp);
+  destroy();
+  create();
+  commands({"read_restart " + file, "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+            "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.5",
+            "fix side all wall/hardsphere 0.5 0.5 box -3 3 -3 3 NULL NULL", "timestep 0.01",
+            "run 200"});
+  EXPECT_EQ(max_abs_diff(global_state(lmp), straight), 0.0);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (lmp->comm->me == 0) std::remove(file.c_str());
+}
+
 // Bad input is named with its allowed range; contacts need replicated mode.
 TEST_F(ContactTest, BadInput)
 {
