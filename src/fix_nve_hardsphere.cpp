@@ -585,6 +585,31 @@ void FixNVEHardsphere::setup(int vflag)
     p.spin = spin;
     engine->set_params(p);
   }
+  if (contacts && spin && !friction_warned && comm->me == 0) {
+    // rough enduring contacts without mu stick with unbounded friction: a sphere wedged by a
+    // moving wall against another surface then has no solution
+    std::vector<std::string> sticky;
+    const auto &table = pair->table();
+    for (int i = 1; i <= atom->ntypes; i++)
+      for (int j = i; j <= atom->ntypes; j++)
+        if (table.collides(i, j) && table.e_t(i, j) != 1.0 && std::isinf(table.friction(i, j)))
+          sticky.push_back(fmt::format("type pair {} {}", i, j));
+    for (size_t k = 0; k < sources.size(); k++)
+      if (sources[k]->rough() && std::isinf(sources[k]->friction()))
+        sticky.push_back("wall " + source_names[k]);
+    if (!sticky.empty()) {
+      friction_warned = true;
+      error->warning(FLERR,
+                     "Fix nve/hardsphere contact yes: {}{} {} e_t != 1 and no friction "
+                     "coefficient: {} enduring contacts stick with unbounded friction, which has "
+                     "no solution where a moving wall wedges a sphere against another surface "
+                     "(the solve then fails and spheres enter the walls); give mu (pair_coeff, "
+                     "fix wall/hardsphere mu)",
+                     sticky[0],
+                     sticky.size() > 1 ? fmt::format(" and {} more", sticky.size() - 1) : "",
+                     sticky.size() > 1 ? "have" : "has", sticky.size() > 1 ? "their" : "its");
+    }
+  }
   // each run starts its predictions afresh (so that a run continued from a restart file
   // repeats the uninterrupted one exactly), with every group of enduring contacts awake
   engine->wake_all();

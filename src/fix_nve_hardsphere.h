@@ -84,8 +84,9 @@ class FixNVEHardsphere : public Fix {
   bool contacts;
   double contact_gap, contact_speed, contact_tol;
   int contact_iter, capture;
-  int sleep_steps = 10;        // steps at rest before a group of enduring contacts sleeps
-  double sleep_speed = 0.0;    // 0: ten times the solve's tolerance
+  bool friction_warned = false;    // rough enduring contacts without mu were named once
+  int sleep_steps = 10;            // steps at rest before a group of enduring contacts sleeps
+  double sleep_speed = 0.0;        // 0: ten times the solve's tolerance
   uint64_t contact_local_version = ~0ULL;    // engine records the local array was filled from
   double contact_local_scale = 0.0;
   double contact_stats[5];    // contacts, groups, sweeps, residual, spheres asleep (last step)

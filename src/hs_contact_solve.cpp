@@ -58,6 +58,14 @@ static void cap_tangential(double *pt, double cap)
   }
 }
 
+// The friction cap of a contact that carries the normal impulse pn: mu pn, and none at all
+// without a normal impulse even when mu is unbounded (inf 0 would leave the tangential impulse
+// free: a sphere that only touches a wall would be glued to it)
+static double friction_cap(const ContactPoint &c, double pn)
+{
+  return pn > 0.0 ? c.mu * pn : 0.0;
+}
+
 void cap_resistance(const ContactPoint &c, double pn, double *m)
 {
   const double mn = dot3(m, c.n);
@@ -152,7 +160,7 @@ static double exact_impulse(const std::vector<ContactBody> &bodies, const Contac
       pt_old[d] = pt[d];
       pt[d] = pt_old[d] - (u[d] - un * c.n[d]) / kt;
     }
-    cap_tangential(pt, c.mu * pn);
+    cap_tangential(pt, friction_cap(c, pn));
     double dpt[3] = {pt[0] - pt_old[0], pt[1] - pt_old[1], pt[2] - pt_old[2]};
     change = std::max(change, std::sqrt(dot3(dpt, dpt)) * kt);
   }
@@ -303,7 +311,7 @@ static int subspace_step(std::vector<ContactBody> &bodies, std::vector<ContactPo
     const double pn = std::max(0.0, dot3(P, c.n));
     double pt[3];
     for (int d = 0; d < 3; d++) pt[d] = c.rough ? P[d] - dot3(P, c.n) * c.n[d] : 0.0;
-    cap_tangential(pt, c.mu * pn);
+    cap_tangential(pt, friction_cap(c, pn));
     set_impulse(bodies, c, pn, pt);
   }
   if (!(natural_residual(bodies, contacts, order, T) < before)) {
@@ -326,7 +334,7 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
     const double pn = std::max(0.0, dot3(c.P, c.n));
     double pt[3];
     for (int d = 0; d < 3; d++) pt[d] = c.rough ? c.P[d] - dot3(c.P, c.n) * c.n[d] : 0.0;
-    cap_tangential(pt, c.mu * pn);
+    cap_tangential(pt, friction_cap(c, pn));
     c.P[0] = c.P[1] = c.P[2] = 0.0;    // (not yet applied)
     set_impulse(bodies, c, pn, pt);
     double mw[3] = {0.0, 0.0, 0.0};

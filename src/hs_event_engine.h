@@ -253,6 +253,8 @@ class EventSource {
   virtual void contact_impulse(int /*which*/, const double * /*J*/) {}
   // A bound of the acceleration of the source's surfaces (0: still or uniform motion).
   virtual double accel_bound() const { return 0.0; }
+  // The Coulomb friction coefficient of its rough contacts (infinity: unbounded).
+  virtual double friction() const { return std::numeric_limits<double>::infinity(); }
   // Whether no surface of the source moves (or spins) at any time from absolute time t on
   // (groups of enduring contacts may then sleep).
   virtual bool still_after(double /*t*/) const { return false; }

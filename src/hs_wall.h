@@ -100,6 +100,7 @@ class Wall : public EventSource {
   bool capturable(int which) const override;
   void contact_impulse(int which, const double *J) override;
   bool still_after(double t) const override;
+  double friction() const override { return mu; }
   double accel_bound() const override
   {
     return motion.kind == WallMotion::OSCILLATE

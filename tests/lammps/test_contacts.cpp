@@ -412,6 +412,32 @@ TEST_F(ContactTest, SleepingGroupsHoldAndWake)
   if (lmp->comm->me == 0) std::remove(file.c_str());
 }
 
+// Rough enduring contacts without a friction coefficient stick with unbounded friction, which
+// has no solution where a moving wall wedges a sphere: the pairs and walls concerned are named in
+// a warning (once); with mu everywhere there is none.
+TEST_F(ContactTest, UnboundedFrictionIsNamed)
+{
+  for (const std::string mu : {"", " 0.5"}) {
+    destroy();
+    create();
+    column(2);
+    const std::string logfile = "contact_mu_" + std::to_string(nprocs()) + ".log";
+    commands({"pair_coeff 1 1 0.5 0.5" + mu, "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+              "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1" +
+                  (mu.empty() ? std::string() : " mu" + mu),
+              "timestep 0.01", "log " + logfile, "run 5", "run 5", "log none"});
+    const std::string text = rank0_text(logfile);
+    if (lmp->comm->me != 0) continue;
+    const auto at = text.find("contact yes: type pair 1 1 and 1 more have e_t != 1 and no "
+                              "friction coefficient");
+    if (mu.empty()) {
+      EXPECT_NE(at, std::string::npos);
+      EXPECT_EQ(text.find("unbounded friction", at + 300), std::string::npos);    // (once)
+    } else
+      EXPECT_EQ(text.find("unbounded friction"), std::string::npos);
+  }
+}
+
 // Bad input is named with its allowed range; contacts need replicated mode.
 TEST_F(ContactTest, BadInput)
 {

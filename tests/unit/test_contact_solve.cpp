@@ -119,6 +119,40 @@ TEST(ContactSolve, CoulombCapsTheTangentialImpulse)
   }
 }
 
+// Unbounded friction (no mu) still needs a normal impulse: a rough contact that carries none (a
+// sphere sliding up a still side wall it only touches, carried by a rising floor) takes no
+// tangential impulse either, instead of gluing the sphere to the wall; where it is pressed, it
+// sticks.
+TEST(ContactSolve, UnboundedFrictionNeedsANormalImpulse)
+{
+  const double T = 0.01, R = 0.5, up = 0.1;
+  for (double push : {0.0, 0.02}) {
+    ContactBody s = falling(T);
+    s.v[0] = push;    // (towards the side wall at +x)
+    s.invI = 1.0 / (0.4 * R * R);
+    std::vector<ContactBody> b = {s};
+    ContactPoint floor = contact(0, -1, 0, 0, -1), side = contact(0, -1, 1, 0, 0);
+    for (ContactPoint *c : {&floor, &side}) {
+      c->ra = R;
+      c->rough = true;
+    }
+    floor.vb[2] = up;    // the floor rises, the side wall stands
+    std::vector<ContactPoint> cs = {floor, side};
+    const auto r = solve_contacts(b, cs, {0, 1}, T, 1e-14, 1000);
+    if (push == 0.0) {
+      EXPECT_TRUE(r.converged);
+      for (int d = 0; d < 3; d++) EXPECT_EQ(cs[1].P[d], 0.0) << d;    // nothing from the side
+      EXPECT_NEAR(b[0].v[2], up, 1e-13);                              // rides with the floor
+      EXPECT_NEAR(b[0].v[0], 0.0, 1e-13);
+    } else {
+      // pressed into the corner while the floor rises: sticking at both contacts has no
+      // solution (the rising floor's contact would have to roll the sphere into the wall), and
+      // the solve says so instead of claiming a result
+      EXPECT_FALSE(r.converged);
+    }
+  }
+}
+
 // The gap term: an open gap may close within the step, never more; a contact that is separating
 // takes no impulse.
 TEST(ContactSolve, GapMayCloseButNotOverlap)
