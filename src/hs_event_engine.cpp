@@ -1310,9 +1310,12 @@ StepStats EventEngine::step(double T, const double *g, double t0)
   vout_.resize(3 * static_cast<size_t>(n));
   for (int i = 0; i < n; i++) {
     double *xi = &x[3 * i], *vi = &v[3 * i];
-    state_at(i, tend, xi, vi);
-    if (asleep(i)) copy3(&x0_[3 * i], xi);    // (back where it is held, to the last bit)
-    if (any_excl_ || !kicked_.empty()) {
+    if (asleep(i)) {    // back where it is held, to the last bit, at rest after the half kick
+      copy3(&x0_[3 * i], xi);
+      for (int d = 0; d < 3; d++) vi[d] = -0.5 * a0_[3 * i + d] * T_;
+    } else
+      state_at(i, tend, xi, vi);
+    if (!asleep(i) && (any_excl_ || !kicked_.empty())) {
       if (i < static_cast<int>(kicked_.size()) && kicked_[i]) {
         // the solve's kick comes off: the velocity at the step end (before the caller's half
         // kick by the forces)
@@ -1638,6 +1641,11 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     // back at zero gap by the step's end at the latest, gravity pressing it on
     const double press = dot3(g_, p.n);
     c.gap = solve_gap(p.gap, radius[i]) - 0.5 * press * h * h;
+    if (p.kappa > 0.0) {
+      double u[3];
+      for (int d = 0; d < 3; d++) u[d] = bodies[c.a].v[d] - p.vwall[d];
+      c.gap = curved_gap(p, c.gap, u, h);
+    }
     c.rough = params_.spin && p.rough;
     c.mu = p.mu;
     cps.push_back(c);
@@ -1893,6 +1901,14 @@ void EventEngine::wake_island(int k, double t, std::map<CKey, Memo> *old, std::v
     }
   }
   if (!old) {
+    // (their energy as a held drift's, not as the hand-out of a sleeper's)
+    for (int i : isl.spheres) {
+      double vout[3];
+      for (int d = 0; d < 3; d++) vout[d] = -0.5 * a0_[3 * i + d] * T_;
+      const double de = 0.5 * mass[i] * (dot3(vout, vout) - dot3(sp_[i].v, sp_[i].v));
+      st.dissipated += de;
+      st.contact_dissipated += de;
+    }
     for (int i : isl.spheres) predict_shell(i, t);
     for (int i : isl.spheres) {
       for (int s = 0; s < ns_; s++) predict_source(i, s, t);
@@ -1938,18 +1954,21 @@ void EventEngine::sleep_phase(double t, std::map<CKey, Memo> &old, std::vector<i
       wake_island(static_cast<int>(k), t, &old, &woken, st);
       continue;
     }
+    // (the step's energy from the caller's velocity to what the hand-out gives, the forces' half
+    // kick off: v = -a T / 2; wake_island() turns it into a held drift's if it wakes)
     for (int i : isl.spheres) {
       Sphere &p = sp_[i];
       const double *vi = &v[3 * i];
-      const double k0 = dot3(vi, vi);
+      double vout[3];
       copy3(&x0_[3 * i], p.x);
       for (int d = 0; d < 3; d++) {
         p.v[d] = -0.5 * g_[d] * T;
         kick_[3 * i + d] = 0.5 * (g_[d] + a0_[3 * i + d]) * T;
+        vout[d] = -0.5 * a0_[3 * i + d] * T;
       }
       p.t = t;
       kicked_[i] = 1;
-      const double de = 0.5 * mass[i] * (k0 - dot3(p.v, p.v));
+      const double de = 0.5 * mass[i] * (dot3(vi, vi) - dot3(vout, vout));
       st.dissipated += de;
       st.contact_dissipated += de;
     }
@@ -1990,6 +2009,10 @@ void EventEngine::contact_phase(double t, StepStats &st)
   std::vector<int> woken;
   sleep_phase(t, old, woken, st);
   const size_t last_awake_records = awake_records_;
+  if (nasleep_ == n) {    // (all asleep: nothing else can touch)
+    finish_phase(t, woken, last_awake_records, 0, st);
+    return;
+  }
   const bool has_accel = accel.size() == 3 * static_cast<size_t>(n);
   double amax = 0.0;
   if (has_accel)
@@ -2001,7 +2024,11 @@ void EventEngine::contact_phase(double t, StepStats &st)
                                                 : 2.0 * (gabs_ + amax + asrc) * T;
   // states at t
   std::vector<double> xs(3 * static_cast<size_t>(n)), vs(3 * static_cast<size_t>(n));
-  for (int i = 0; i < n; i++) state_at(i, t, &xs[3 * i], &vs[3 * i]);
+  for (int i = 0; i < n; i++)
+    if (!asleep(i))
+      state_at(i, t, &xs[3 * i], &vs[3 * i]);
+    else
+      copy3(&x0_[3 * i], &xs[3 * i]);    // (held there; its velocity is not read)
   const double gtol = params_.contact_gap;
   // an awake sphere that touches a sleeping one wakes its group (and so on)
   if (nasleep_ > 0) {
@@ -2095,6 +2122,12 @@ void EventEngine::contact_phase(double t, StepStats &st)
         copy3(p.vwall, c.c.vb);
         c.gap = p.gap;
         c.c.gap = solve_gap(p.gap, radius[i]);
+        if (p.kappa > 0.0) {    // (the free velocity at the step's end, relative to the wall)
+          double u[3];
+          for (int d = 0; d < 3; d++)
+            u[d] = vi[d] + g_[d] * T + (has_accel ? 0.5 * accel[3 * i + d] * T : 0.0) - p.vwall[d];
+          c.c.gap = curved_gap(p, c.c.gap, u, T);
+        }
         c.c.rough = params_.spin && p.rough;
         c.c.mu = p.mu;
         if (c.c.rough) {
@@ -2305,6 +2338,16 @@ void EventEngine::solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, 
     st.dissipated += 0.5 * (k0 - k1);
     st.contact_dissipated += 0.5 * (k0 - k1);
   }
+  // (those fallen asleep are handed out as sleepers: their energy from the held drift's start
+  // to that, v = -a T / 2)
+  for (size_t k = first_island; k < islands_.size(); k++)
+    for (int i : islands_[k].spheres) {
+      double vout[3];
+      for (int d = 0; d < 3; d++) vout[d] = -0.5 * a0_[3 * i + d] * T;
+      const double de = 0.5 * mass[i] * (dot3(sp_[i].v, sp_[i].v) - dot3(vout, vout));
+      st.dissipated += de;
+      st.contact_dissipated += de;
+    }
   // the contacts held: no collisions between them in this step; their impulses remembered,
   // tallied (virial, the sources' forces) and reported
   for (size_t k = 0; k < cand.size(); k++) {

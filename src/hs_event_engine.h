@@ -179,7 +179,28 @@ struct SourcePoint {
   double en = 1.0;                   // normal restitution of a collision with it
   double roll = 0.0, twist = 0.0;    // rolling and twisting resistance coefficients
   double wwall[3] = {0, 0, 0};       // the source's angular velocity
+  // a surface curved towards the sphere's path (the inside of a cylinder): the curvature
+  // 1 / rho of the path of the sphere's centre along it (0: flat or curved away) and the
+  // direction along which it is straight (the axis); a straight drift across it at v enters
+  // it by (v T)^2 / (2 rho), v the velocity across the axis and the normal
+  double kappa = 0.0;
+  double axis[3] = {0, 0, 0};
 };
+
+// The gap a held contact with a curved surface needs for a straight drift of length T at the
+// sphere's velocity v relative to the surface: p.gap less what the curvature takes.
+inline double curved_gap(const SourcePoint &p, double gap, const double *v, double T)
+{
+  if (!(p.kappa > 0.0)) return gap;
+  const double vn = v[0] * p.n[0] + v[1] * p.n[1] + v[2] * p.n[2];
+  const double va = v[0] * p.axis[0] + v[1] * p.axis[1] + v[2] * p.axis[2];
+  double w2 = 0.0;
+  for (int d = 0; d < 3; d++) {
+    const double c = v[d] - vn * p.n[d] - va * p.axis[d];
+    w2 += c * c;
+  }
+  return gap - 0.5 * p.kappa * w2 * T * T;
+}
 
 struct SourceResult {
   double dissipated = 0.0;    // kinetic energy lost

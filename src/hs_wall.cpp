@@ -844,6 +844,10 @@ int Wall::contact_points(int i, double t, double T, const double *x, double radi
       const double r = norm3(yp);
       if (!(r > 0.0)) continue;
       for (int k = 0; k < 3; k++) p.n[k] = (w.inside ? 1.0 : -1.0) * yp[k] / r;
+      if (w.inside && w.radius > radius) {    // (the centre's path: a circle of radius Rc - R)
+        p.kappa = 1.0 / (w.radius - radius);
+        copy3(w.n, p.axis);
+      }
     }
     for (int k = 0; k < 3; k++) p.vwall[k] = (d1[k] - d0[k]) / T;
     if (w.spin != 0.0) {

@@ -412,6 +412,35 @@ TEST_F(ContactTest, SleepingGroupsHoldAndWake)
   if (lmp->comm->me == 0) std::remove(file.c_str());
 }
 
+// A sphere sliding round the inside of a still cylinder (radius Rc, smooth floor and wall) is
+// held on its circle by the wall: a straight drift along the wall's tangent would leave it
+// (v dt)^2 / (2 (Rc - R)) inside the wall every step (2e-5 here), which the held contact's gap
+// takes into account, so it stays out of the wall to round-off while its speed is kept.
+TEST_F(ContactTest, CurvedWallHoldsASlidingSphere)
+{
+  const double Rc = 3.0, R = 0.5, u = 0.5, dt = 0.02;
+  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -4 4 -4 4 -1 5",
+            "create_box 1 b", fmt::format("create_atoms 1 single {} 0 0.5 units box", Rc - R)});
+  unit_spheres();
+  commands({"pair_coeff 1 1 0.5 1.0", fmt::format("velocity all set 0 {} 0", u),
+            "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+            "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1",
+            fmt::format("fix silo all wall/hardsphere 0.5 1.0 cylinder z 0 0 {} inside", Rc),
+            fmt::format("timestep {}", dt), "run 0"});
+  double worst = 0.0;
+  for (int step = 0; step < 300; step++) {    // (a quarter of the way round)
+    command("run 1 pre no post no");
+    const auto s = global_state(lmp);
+    worst = std::max(worst, std::hypot(s[0], s[1]) - (Rc - R));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(fixvec("hs", 14), 1.0);    // (held by the floor and the wall)
+  const auto s = global_state(lmp);
+  EXPECT_NEAR(std::hypot(s[0], s[1]), Rc - R, 1e-6);
+  EXPECT_NEAR(std::hypot(s[3], s[4]), u, 1e-2 * u);
+  EXPECT_GT(std::atan2(s[1], s[0]), 0.9 * u * 300 * dt / (Rc - R));
+}
+
 // Rough enduring contacts without a friction coefficient stick with unbounded friction, which
 // has no solution where a moving wall wedges a sphere: the pairs and walls concerned are named in
 // a warning (once); with mu everywhere there is none.
