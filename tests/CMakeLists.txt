@@ -71,6 +71,20 @@ add_test(NAME example_pour
                ke > 1e-12 || g != 0 || dr > 1e-9 || dr < -1e-9) exit 1 }")
 set_tests_properties(example_pour PROPERTIES LABELS examples TIMEOUT 300)
 
+# The silo (Janssen), three batches of 36: each comes to rest on the sinking floor (kinetic
+# energy below 1e-5 per sphere), floor and wall carry the weight (to 1 %: the pile moves with
+# the floor), the floor's share falls as the fill grows (0.98, 0.86, 0.75 measured), no guard
+add_test(NAME example_silo
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR}/examples/silo in.silo
+    "/^FILL:/ { n = \$3 + 0; s = (\$4 + \$5) / n; if (s < 0.99 || s > 1.01 || \$7 > 1e-5 * n) bad = 1;
+                share[++k] = \$4 / n }
+     /^SILO:/ { g = \$13 + 0; f = 1 }
+     END { if (!f || bad || k != 3 || g != 0 || !(share[2] < share[1]) || !(share[3] < share[2]) ||
+               !(share[3] < 0.85 * share[1])) exit 1 }"
+    -var nfill 3 -var layers 4)
+set_tests_properties(example_silo PROPERTIES LABELS examples TIMEOUT 300)
+
 # A self-gravitating cloud collapses into a rubble pile: a random packing, and the energy
 # (kinetic + rotational + potential + dissipated) kept to 1 %; on one rank (direct sum) and on
 # two with the tree (its locally essential tree exchange while atoms migrate)

@@ -24,6 +24,7 @@ Examples (examples/<name>/):
   drum            a rotating rough drum
   rubble_pile     a self-gravitating cloud collapsing into a rubble pile
   pour            36 spheres poured into a box come to rest on enduring contacts (contact yes)
+  silo            a silo filled in batches: the floor's share of the weight saturates (Janssen)
 For an example run from its input deck ARGS are passed to lmp (e.g. -var name value).
 
 Options:
