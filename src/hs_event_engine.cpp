@@ -1168,7 +1168,8 @@ void EventEngine::rebase(double t, StepStats &st)
       rebuild(i, t, st);
       dirty_.push_back(i);
     }
-  } else
+  } else {
+    const bool has_a = accel.size() == 3 * static_cast<size_t>(n);
     for (int m = 0, mend = promised_ ? static_cast<int>(promised_list_.size()) : n; m < mend; m++) {
       const int i = promised_ ? promised_list_[m] : m;
       const double *xi = &x[3 * i], *vi = &v[3 * i], *xo = &xout_[3 * i], *vo = &vout_[3 * i];
@@ -1196,7 +1197,6 @@ void EventEngine::rebase(double t, StepStats &st)
         // a sleeping sphere was handed out held (its forces' half kick off): the caller's two
         // half kicks bring it back to that; anything else (moved, a new velocity) wakes it
         bool held = !moved;
-        const bool has_a = accel.size() == 3 * static_cast<size_t>(n);
         for (int d = 0; d < 3 && held; d++) {
           const double a = has_a ? accel[3 * i + d] : 0.0;
           held = std::fabs(vi[d] - vo[d] - a * T_) <= 1e-9 * (gabs_ + std::fabs(a)) * T_ + 1e-300;
@@ -1217,6 +1217,7 @@ void EventEngine::rebase(double t, StepStats &st)
       count_[i]++;
       if (moved) rebuild(i, t, st);
     }
+  }
   st.rebased += static_cast<int64_t>(dirty_.size());
   for (int i : dirty_) predict_shell(i, t);
   for (int i : dirty_) {
@@ -1312,7 +1313,7 @@ StepStats EventEngine::step(double T, const double *g, double t0)
     double *xi = &x[3 * i], *vi = &v[3 * i];
     if (asleep(i)) {    // back where it is held, to the last bit, at rest after the half kick
       copy3(&x0_[3 * i], xi);
-      for (int d = 0; d < 3; d++) vi[d] = -0.5 * a0_[3 * i + d] * T_;
+      sleeper_velocity(i, vi);
     } else
       state_at(i, tend, xi, vi);
     if (!asleep(i) && (any_excl_ || !kicked_.empty())) {
@@ -1790,6 +1791,36 @@ double EventEngine::sleep_speed(double vc) const
   return params_.sleep_speed > 0.0 ? params_.sleep_speed : 10.0 * params_.contact_tol * vc;
 }
 
+// The coefficients a group was solved with, one after the other (a change wakes every group).
+std::vector<double> EventEngine::coeff_snapshot() const
+{
+  std::vector<double> out;
+  if (coeffs_)
+    for (const std::vector<double> *c :
+         {&coeffs_->en, &coeffs_->et, &coeffs_->mu, &coeffs_->roll, &coeffs_->twist})
+      out.insert(out.end(), c->begin(), c->end());
+  return out;
+}
+
+// The awake neighbours of the sleeping spheres (in index order), when the neighbour lists or
+// the groups changed.
+void EventEngine::update_border()
+{
+  if (!border_dirty_) return;
+  border_.clear();
+  std::vector<char> mark(n, 0);
+  for (const Island &isl : islands_)
+    if (!isl.awake)
+      for (int i : isl.spheres)
+        for (const Neighbour &e : nb_[i])
+          if (!asleep(e.j) && !mark[e.j]) {
+            mark[e.j] = 1;
+            border_.push_back(e.j);
+          }
+  std::sort(border_.begin(), border_.end());
+  border_dirty_ = false;
+}
+
 bool EventEngine::islands_valid(double T, const double *g) const
 {
   if (asleep_.size() != static_cast<size_t>(n) || island_sources_.size() != sources_.size())
@@ -1805,17 +1836,7 @@ bool EventEngine::islands_valid(double T, const double *g) const
       p.sleep_steps != q.sleep_steps || p.sleep_speed != q.sleep_speed || !p.contacts ||
       p.sleep_steps <= 0)
     return false;
-  if (coeffs_) {
-    const CoeffTable &c = *coeffs_;
-    size_t m = 0;
-    for (const std::vector<double> *t : {&c.en, &c.et, &c.mu, &c.roll, &c.twist}) {
-      if (m + t->size() > island_coeffs_.size()) return false;
-      for (double x : *t)
-        if (!(x == island_coeffs_[m++]) && !(std::isinf(x) && std::isinf(island_coeffs_[m - 1])))
-          return false;
-    }
-    if (m != island_coeffs_.size()) return false;
-  }
+  if (coeff_snapshot() != island_coeffs_) return false;
   for (const Island &isl : islands_) {
     if (isl.awake) continue;
     for (size_t q2 = 0; q2 < isl.spheres.size(); q2++) {
@@ -1904,7 +1925,7 @@ void EventEngine::wake_island(int k, double t, std::map<CKey, Memo> *old, std::v
     // (their energy as a held drift's, not as the hand-out of a sleeper's)
     for (int i : isl.spheres) {
       double vout[3];
-      for (int d = 0; d < 3; d++) vout[d] = -0.5 * a0_[3 * i + d] * T_;
+      sleeper_velocity(i, vout);
       const double de = 0.5 * mass[i] * (dot3(vout, vout) - dot3(sp_[i].v, sp_[i].v));
       st.dissipated += de;
       st.contact_dissipated += de;
@@ -1934,8 +1955,7 @@ void EventEngine::sleep_phase(double t, std::map<CKey, Memo> &old, std::vector<i
     return;
   }
   const double T = T_;
-  bool still = params_.sleep_steps > 0;
-  for (const EventSource *src : sources_) still = still && src->still_after(epoch_ + t);
+  const bool still = params_.sleep_steps > 0 && sources_still_;
   const bool has_accel = accel.size() == 3 * static_cast<size_t>(n);
   std::vector<char> req(islands_.size(), 0);
   for (int k : wake_req_) req[k] = 1;
@@ -1964,8 +1984,8 @@ void EventEngine::sleep_phase(double t, std::map<CKey, Memo> &old, std::vector<i
       for (int d = 0; d < 3; d++) {
         p.v[d] = -0.5 * g_[d] * T;
         kick_[3 * i + d] = 0.5 * (g_[d] + a0_[3 * i + d]) * T;
-        vout[d] = -0.5 * a0_[3 * i + d] * T;
       }
+      sleeper_velocity(i, vout);
       p.t = t;
       kicked_[i] = 1;
       const double de = 0.5 * mass[i] * (dot3(vi, vi) - dot3(vout, vout));
@@ -1982,7 +2002,6 @@ void EventEngine::sleep_phase(double t, std::map<CKey, Memo> &old, std::vector<i
     st.wall_contacts += isl.wall_contacts;
     st.groups++;
   }
-  st.sleeping = nasleep_;
   if (nasleep_ > 0 && !sleepers_cleared_) {
     for (const Island &isl : islands_)
       if (!isl.awake)
@@ -2005,6 +2024,9 @@ void EventEngine::contact_phase(double t, StepStats &st)
   kicked_.assign(n, 0);
   kick_.assign(3 * static_cast<size_t>(n), 0.0);
   if (quiet_.size() != static_cast<size_t>(n)) quiet_.assign(n, 0);
+  sources_still_ = true;
+  for (const EventSource *src : sources_)
+    sources_still_ = sources_still_ && src->still_after(epoch_ + t);
   // the sleeping groups held (or woken) first
   std::vector<int> woken;
   sleep_phase(t, old, woken, st);
@@ -2032,8 +2054,9 @@ void EventEngine::contact_phase(double t, StepStats &st)
   const double gtol = params_.contact_gap;
   // an awake sphere that touches a sleeping one wakes its group (and so on)
   if (nasleep_ > 0) {
+    update_border();    // (only the awake neighbours of sleepers can touch one)
     std::vector<int> look;
-    for (int i = 0; i < n; i++)
+    for (int i : border_)
       if (!asleep(i)) look.push_back(i);
     for (size_t q = 0; q < look.size() && nasleep_ > 0; q++) {
       const int i = look[q];
@@ -2054,8 +2077,6 @@ void EventEngine::contact_phase(double t, StepStats &st)
         }
       }
     }
-    // (woken at the start of the step by the caller or a source: their states too)
-    for (int k : woken) state_at(k, t, &xs[3 * k], &vs[3 * k]);
   }
 
   std::vector<Cand> cand;
@@ -2248,6 +2269,7 @@ void EventEngine::solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, 
   // sleeping: a solved group whose spheres have all been slower than the sleep speed for
   // sleep_steps steps (ending this one) sleeps from here on, at rest
   const size_t first_island = islands_.size();
+  std::vector<size_t> onset;    // the groups that fell asleep, in island order
   if (params_.sleep_steps > 0) {
     const double vsl = sleep_speed(vc);
     for (int i = 0; i < n; i++)
@@ -2259,11 +2281,9 @@ void EventEngine::solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, 
           std::sqrt(dot3(B.v, B.v)) <= vsl && std::sqrt(dot3(B.w, B.w)) * radius[i] <= vsl;
       quiet_[i] = q ? std::min(quiet_[i] + 1, 1 << 30) : 0;
     }
-    bool still = true;
-    for (const EventSource *src : sources_) still = still && src->still_after(epoch_ + t);
     std::vector<int> members;
-    std::vector<char> seen(still ? nb : 0, 0);
-    for (size_t gi = 0; gi < groups.size() && still; gi++) {
+    std::vector<char> seen(sources_still_ ? nb : 0, 0);
+    for (size_t gi = 0; gi < groups.size() && sources_still_; gi++) {
       if (!converged[gi]) continue;
       members.clear();
       bool ready = true;
@@ -2284,13 +2304,10 @@ void EventEngine::solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, 
         island_T_ = T;
         copy3(g_, island_g_);
         island_params_ = params_;
-        island_coeffs_.clear();
-        if (coeffs_)
-          for (const std::vector<double> *c :
-               {&coeffs_->en, &coeffs_->et, &coeffs_->mu, &coeffs_->roll, &coeffs_->twist})
-            island_coeffs_.insert(island_coeffs_.end(), c->begin(), c->end());
+        island_coeffs_ = coeff_snapshot();
       }
       islands_.emplace_back();
+      onset.push_back(gi);
       Island &isl = islands_.back();
       const int id = static_cast<int>(islands_.size());
       for (int b : members) {
@@ -2343,7 +2360,7 @@ void EventEngine::solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, 
   for (size_t k = first_island; k < islands_.size(); k++)
     for (int i : islands_[k].spheres) {
       double vout[3];
-      for (int d = 0; d < 3; d++) vout[d] = -0.5 * a0_[3 * i + d] * T;
+      sleeper_velocity(i, vout);
       const double de = 0.5 * mass[i] * (dot3(sp_[i].v, sp_[i].v) - dot3(vout, vout));
       st.dissipated += de;
       st.contact_dissipated += de;
@@ -2382,13 +2399,9 @@ void EventEngine::solve_phase(double t, std::vector<Cand> &cand, std::map<CKey, 
         std::sqrt(dot3(pt, pt)) >= cp.mu * pn * (1.0 - 1e-9) && pn > 0.0;
     records_.push_back(r);
   }
-  // the new islands' own records (their contacts were listed in the order found)
-  if (first_island < islands_.size()) {
-    std::map<CKey, size_t> at;
-    for (size_t k = 0; k < cand.size(); k++) at[cand[k].key] = k;
-    for (size_t k = first_island; k < islands_.size(); k++)
-      for (const Held &h : islands_[k].held) islands_[k].records.push_back(records_[at[h.key]]);
-  }
+  // the new islands' own records (a record per contact, in the contacts' order)
+  for (size_t q = 0; q < onset.size(); q++)
+    for (int k : groups[onset[q]]) islands_[first_island + q].records.push_back(records_[k]);
   // the kicked spheres predicted again (after all of them changed); those that fell asleep
   // have no events (a shell about where they are held)
   for (int b = 0; b < nb; b++) {
@@ -2427,20 +2440,7 @@ void EventEngine::finish_phase(double t, const std::vector<int> &woken, size_t l
   // the awake neighbours of sleeping spheres predict their pairs with them again (held, the
   // sleepers start a new drift each step)
   if (nasleep_ > 0) {
-    if (border_dirty_) {
-      border_.clear();
-      std::vector<char> mark(n, 0);
-      for (const Island &isl : islands_)
-        if (!isl.awake)
-          for (int i : isl.spheres)
-            for (const Neighbour &e : nb_[i])
-              if (!asleep(e.j) && !mark[e.j]) {
-                mark[e.j] = 1;
-                border_.push_back(e.j);
-              }
-      std::sort(border_.begin(), border_.end());
-      border_dirty_ = false;
-    }
+    update_border();
     for (int j : border_)
       if (!asleep(j) && !kicked_[j]) {
         predict_pairs(j, t, -1, 0);

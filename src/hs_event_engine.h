@@ -704,7 +704,15 @@ class EventEngine {
   void sleep_phase(double t, std::map<CKey, Memo> &old, std::vector<int> &woken, StepStats &st);
   void wake_island(int k, double t, std::map<CKey, Memo> *old, std::vector<int> *woken,
                    StepStats &st);
+  bool sources_still_ = false;    // this step: every source stays still (groups may sleep)
   bool islands_valid(double T, const double *g) const;
+  std::vector<double> coeff_snapshot() const;
+  void update_border();
+  // a sleeping sphere's velocity as handed out: at rest after the caller's half kick
+  void sleeper_velocity(int i, double *vout) const
+  {
+    for (int d = 0; d < 3; d++) vout[d] = -0.5 * a0_[3 * i + d] * T_;
+  }
   void drop_islands(std::map<CKey, Memo> &into);
   void clear_predictions(int i);
   double sleep_speed(double vc) const;
