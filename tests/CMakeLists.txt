@@ -85,6 +85,25 @@ add_test(NAME example_silo
     -var nfill 3 -var layers 4)
 set_tests_properties(example_silo PROPERTIES LABELS examples TIMEOUT 300)
 
+# The same silo with LAMMPS GRANULAR (examples/silo/in.silo_granular, the comparison deck of
+# tools/janssen.py): the same statics, the floor's share falling with the fill
+add_test(NAME example_silo_granular
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR}/examples/silo in.silo_granular
+    "/^FILL:/ { n = \$3 + 0; s = (\$4 + \$5) / n; if (s < 0.99 || s > 1.01 || \$7 > 1e-5 * n) bad = 1;
+                share[++k] = \$4 / n }
+     /^SILO:/ { f = 1 }
+     END { if (!f || bad || k != 3 || !(share[2] < share[1]) || !(share[3] < share[2])) exit 1 }"
+    -var nfill 3 -var layers 4)
+set_tests_properties(example_silo_granular PROPERTIES LABELS examples TIMEOUT 300)
+
+# tools/janssen.py: Janssen's saturation mass fitted back from fills made by the law itself,
+# replica sets compared on twice their combined standard error
+add_test(NAME janssen_tool
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_janssen.py
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(janssen_tool PROPERTIES LABELS unit TIMEOUT 60)
+
 # A self-gravitating cloud collapses into a rubble pile: a random packing, and the energy
 # (kinetic + rotational + potential + dissipated) kept to 1 %; on one rank (direct sum) and on
 # two with the tree (its locally essential tree exchange while atoms migrate)
