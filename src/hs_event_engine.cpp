@@ -1534,6 +1534,16 @@ static double solve_gap(double gap, double r)
   return gap < -slop ? gap + slop : 0.0;
 }
 
+// The same for a solve over the rest h of a step of length T (an impact): an overlap is pushed
+// out at the speed a whole step's solve would give it, -gap / T, not -gap / h (an impact an
+// instant before the step's end, on a group that an unconverged solve had let sink 1e-5 D into a
+// wall, launched spheres at 50 D per unit time)
+static double impact_gap(double gap, double r, double h, double T)
+{
+  const double g = solve_gap(gap, r);
+  return g < 0.0 && h < T ? g * (h / T) : g;
+}
+
 // An event of sphere a with sphere b (image img) or with source s (sub-surface which), one of
 // them held in a group by the solve: the impact is resolved at once over the group near it
 // (Moreau's impact law: the event's contact rebounds with e_n, the group's contacts are kept
@@ -1624,7 +1634,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     for (int d = 0; d < 3; d++) c.n[d] = dx[d] / dist;
     c.ra = radius[i];
     c.rb = radius[j];
-    c.gap = solve_gap(dist - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]));
+    c.gap = impact_gap(dist - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]), h, T_);
     c.rough = params_.spin && coeffs_ && coeffs_->e_t(type[i], type[j]) != 1.0;
     c.mu = coeffs_ ? coeffs_->friction(type[i], type[j]) : INF;
     cps.push_back(c);
@@ -1641,7 +1651,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     copy3(p.vwall, c.vb);
     // back at zero gap by the step's end at the latest, gravity pressing it on
     const double press = dot3(g_, p.n);
-    c.gap = solve_gap(p.gap, radius[i]) - 0.5 * press * h * h;
+    c.gap = impact_gap(p.gap, radius[i], h, T_) - 0.5 * press * h * h;
     if (p.kappa > 0.0) {
       double u[3];
       for (int d = 0; d < 3; d++) u[d] = bodies[c.a].v[d] - p.vwall[d];

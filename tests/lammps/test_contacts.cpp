@@ -642,6 +642,35 @@ TEST_F(ContactTest, VirialAndUnconvergedSolve)
   }
 }
 
+// An impact an instant before a step's end on a held sphere that overlaps a wall: sphere 1 is
+// held against a side wall while it rises out of the floor it sinks into by 0.01 D (too fast to
+// endure there), and sphere 2 strikes it sideways 1e-7 before the end of the first step. The
+// impact's solve over the rest of the step pushes the overlap out at the speed of a whole step's
+// solve (0.0096 / 0.02 = 0.48), not at overlap / 1e-8 (8.6e5: it launched spheres of a silo at
+// 50 D per unit time, where an unconverged solve had let them sink into the wall); sphere 2
+// rebounds from the held sphere with e_n (0.5).
+TEST_F(ContactTest, ImpactAtAStepsEndPushesOutGently)
+{
+  const double T = 0.02, u = 1.0, t_hit = T - 1e-7, w = 0.02, sink = 0.01;
+  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 2",
+            "create_box 1 b", fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 - sink),
+            fmt::format("create_atoms 1 single {} 0 {} units box", 0.9 + u * t_hit, 0.5 - sink)});
+  unit_spheres();
+  commands({"set atom 2 diameter 0.8", "pair_coeff 1 1 0.5 1.0", "group a id 1", "group b id 2",
+            fmt::format("velocity a set 0 0 {}", w), fmt::format("velocity b set {} 0 0", -u),
+            "fix hs all nve/hardsphere contact yes contact_speed 0.01 overlap warn",
+            "fix floor all wall/hardsphere 0.5 1.0 plane 0 0 0 0 0 1",
+            "fix side all wall/hardsphere 0.5 1.0 plane -0.5 0 0 1 0 0",
+            fmt::format("timestep {}", T), "run 1 post no"});
+  EXPECT_EQ(fixvec("hs", 1), 1.0);     // (the impact)
+  EXPECT_EQ(fixvec("hs", 14), 1.0);    // (sphere 1 held by the side wall)
+  const auto s = global_state(lmp);
+  const double pushed = (sink - w * T) / T;
+  EXPECT_NEAR(s[5], pushed, 1e-6);
+  EXPECT_NEAR(s[9 + 3], 0.5 * u, 1e-3);
+  for (int d : {0, 1, 2}) EXPECT_LT(std::fabs(s[9 + 3 + d]), 2.0 * u);
+}
+
 }    // namespace
 
 namespace {
