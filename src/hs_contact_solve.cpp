@@ -441,11 +441,17 @@ ContactSolveResult solve_contacts(std::vector<ContactBody> &bodies,
       const double change = update(bodies, c, T);
       r.updates++;
       since++;
-      if (change > tol)
+      if (change > tol) {
         for (int b : {c.a, c.b})
           if (b >= 0)
             for (int k = start[b]; k < start[b + 1]; k++)
               if (of[k] != q) mark(of[k]);
+        // (with rolling or twisting resistance the update itself is inexact: its angular
+        // impulse changes the spin and so the slip its tangential impulse had just stopped; the
+        // contact is looked at again, or a part of the group that never settles, such as a
+        // jam, would keep the work list busy while this one stays out of balance)
+        if (resists(c)) mark(q);
+      }
     }
     forward = !forward;
     // slow to converge: a conjugate-gradient step on the contacts' active parts (Gauss-Seidel

@@ -272,3 +272,49 @@ TEST(ContactSolve, StalledSolveStaysWithinItsBudget)
   // (while getting within a thousandth of the group's own tolerance)
   EXPECT_LT(r.residual, 1e-3 * tol);
 }
+
+// A part of a group that has a solution is solved even while another part has none: sphere 0
+// jammed between a rising floor and a still lid (no solution: its updates never end), touching
+// sphere 1, which rolls slowly on the floor with rolling resistance (its own update is inexact:
+// the angular impulse changes the spin and so the slip the tangential impulse had just
+// stopped). Sphere 1 ends as it does solved alone; before, the jam kept the work list busy
+// and sphere 1's contact, left out of balance by its own update, was never looked at again
+// (residual 7e-4).
+TEST(ContactSolve, SolvablePartSolvedBesideAJam)
+{
+  const double T = 0.02, tol = 4e-12;
+  auto rolling_sphere = [&]() {
+    ContactBody b = falling(T);
+    b.invI = 10.0;    // (I = 2/5 m R^2, R = 1/2)
+    b.v[0] = 0.001;
+    return b;
+  };
+  auto floor_of = [&](int i) {
+    ContactPoint c = contact(i, -1, 0, 0, -1);
+    c.rough = true;
+    c.mu = 0.5;
+    c.roll = c.twist = 0.025;
+    return c;
+  };
+  // alone
+  std::vector<ContactBody> one = {rolling_sphere()};
+  std::vector<ContactPoint> c1 = {floor_of(0)};
+  const auto r1 = solve_contacts(one, c1, {0}, T, tol, 1000);
+  ASSERT_TRUE(r1.converged);
+  // beside the jam
+  std::vector<ContactBody> two = {falling(T), rolling_sphere()};
+  two[0].invI = 10.0;
+  std::vector<ContactPoint> c2;
+  c2.push_back(contact(0, -1, 0, 0, -1));
+  c2.back().vb[2] = 0.01;                   // the rising floor under sphere 0
+  c2.push_back(contact(0, -1, 0, 0, 1));    // the still lid over it
+  c2.push_back(floor_of(1));
+  c2.push_back(contact(0, 1, 1, 0, 0));    // the two side by side
+  const auto r2 = solve_contacts(two, c2, {0, 1, 2, 3}, T, tol, 1000);
+  EXPECT_FALSE(r2.converged);    // (the jam)
+  for (int d = 0; d < 3; d++) {
+    EXPECT_NEAR(two[1].v[d], one[0].v[d], 1e-9) << d;
+    EXPECT_NEAR(two[1].w[d], one[0].w[d], 1e-9) << d;
+    EXPECT_NEAR(c2[2].P[d], c1[0].P[d], 1e-9 * T) << d;
+  }
+}
