@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Janssen's saturation mass of the silo (examples/silo) with hard spheres on enduring contacts
 # (in.silo) against LAMMPS GRANULAR Hertz-Mindlin soft spheres (in.silo_granular, E = 1e5, 1e6
-# and 1e7 m g/D^2: the rigid limit is reached from 1e6 on) on the same scene, REPLICAS seeds each (default 8; SEEDS overrides the list 4928 1001 1002 ...), two
-# runs at a time; tools/janssen.py fits each fill sequence and compares the replica means on
-# twice their combined standard error. Writes
-# bench/out/janssen.md with the wall time of each model. Not a test: about 20 minutes on two
-# cores with the defaults (a hard-sphere silo about 4 minutes, a GRANULAR one 5 to 30 s).
+# and 1e7 m g/D^2: the rigid limit is reached from 1e6 on) on the same scene, REPLICAS seeds
+# each (default 8; SEEDS overrides the list 4928 1001 1002 ...), two runs at a time;
+# tools/janssen.py fits each fill sequence and compares the replica means on twice their
+# combined standard error. Writes bench/out/janssen.md with the wall time of each model. Not a
+# test: about 20 minutes on two cores with the defaults (a hard-sphere silo about 4 minutes, a
+# GRANULAR one 5 to 30 s).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 eval "$(bash "$here/tools/build.sh" "$here/build" | grep -E '^(LAMMPS_PREFIX|HARDSPHERE_BUILD)=')"

@@ -71,6 +71,9 @@ add_test(NAME example_pour
                ke > 1e-12 || g != 0 || dr > 1e-9 || dr < -1e-9) exit 1 }")
 set_tests_properties(example_pour PROPERTIES LABELS examples TIMEOUT 300)
 
+# The silo's FILL: lines (both decks): floor + wall = weight, at rest; the floor's shares
+set(SILO_FILLS "/^FILL:/ { n = \$3 + 0; s = (\$4 + \$5) / n; if (s < 0.995 || s > 1.005 || \$7 > 1e-5 * n) bad = 1;
+                share[++k] = \$4 / n }")
 # The silo (Janssen), three batches of 36: each comes to rest on the sinking floor (kinetic
 # energy below 1e-5 per sphere), floor and wall carry the weight (averaged over a unit of time
 # at rest, to 0.5 %: 1e-4 to 1e-3 measured), the floor's share falls as the fill grows (0.98,
@@ -78,8 +81,7 @@ set_tests_properties(example_pour PROPERTIES LABELS examples TIMEOUT 300)
 add_test(NAME example_silo
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
     $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR}/examples/silo in.silo
-    "/^FILL:/ { n = \$3 + 0; s = (\$4 + \$5) / n; if (s < 0.995 || s > 1.005 || \$7 > 1e-5 * n) bad = 1;
-                share[++k] = \$4 / n }
+    "${SILO_FILLS}
      /^SILO:/ { g = \$13 + 0; f = 1 }
      END { if (!f || bad || k != 3 || g != 0 || !(share[2] < share[1]) || !(share[3] < share[2]) ||
                !(share[3] < 0.85 * share[1])) exit 1 }"
@@ -92,8 +94,7 @@ set_tests_properties(example_silo PROPERTIES LABELS examples TIMEOUT 300)
 add_test(NAME example_silo_granular
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_example.sh $<TARGET_FILE:LAMMPS::lmp>
     $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR}/examples/silo in.silo_granular
-    "/^FILL:/ { n = \$3 + 0; s = (\$4 + \$5) / n; if (s < 0.995 || s > 1.005 || \$7 > 1e-5 * n) bad = 1;
-                share[++k] = \$4 / n }
+    "${SILO_FILLS}
      /^SILO:/ { f = 1 }
      END { if (!f || bad || k != 3 || !(share[2] < share[1]) || !(share[3] < share[2])) exit 1 }"
     -var nfill 3 -var layers 4)

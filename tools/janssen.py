@@ -41,7 +41,8 @@ def fit(ms, fs):
     """Least-squares M of F = M (1 - exp(-m/M)); returns (M, standard error, rms residual)."""
     def sse(M):
         return sum((janssen(m, M) - f) ** 2 for m, f in zip(ms, fs))
-    # golden-section search over log M between the largest force (F <= M) and 1e6 times it
+    # golden-section search over log M from half the largest force (the law has F <= M) to
+    # 1e6 times it
     lo, hi = math.log(max(fs) * 0.5), math.log(max(fs) * 1e6)
     g = (math.sqrt(5.0) - 1.0) / 2.0
     a, b = hi - g * (hi - lo), lo + g * (hi - lo)
@@ -63,11 +64,20 @@ def fit(ms, fs):
     return M, se, rms
 
 
-def fit_file(path, min_batch):
+def fills_to_fit(path, min_batch):
+    """The FILL: lines of path from batch min_batch on (at least two)."""
     fills = [r for r in read_fills(path) if r[0] >= min_batch]
     if len(fills) < 2:
         sys.exit(f"{path}: fewer than two FILL: lines to fit")
-    return fit([float(r[1]) for r in fills], [r[2] for r in fills])[0]
+    return fills
+
+
+def fit_fills(fills):
+    return fit([float(r[1]) for r in fills], [r[2] for r in fills])
+
+
+def fit_file(path, min_batch):
+    return fit_fills(fills_to_fit(path, min_batch))[0]
 
 
 def compare_sets(sets, min_batch):
@@ -107,12 +117,8 @@ def main():
         ap.error("no files")
     results = []
     for path in args.files:
-        fills = [r for r in read_fills(path) if r[0] >= args.min_batch]
-        if len(fills) < 2:
-            sys.exit(f"{path}: fewer than two FILL: lines to fit")
-        ms = [float(r[1]) for r in fills]
-        fs = [r[2] for r in fills]
-        M, se, rms = fit(ms, fs)
+        fills = fills_to_fit(path, args.min_batch)
+        M, se, rms = fit_fills(fills)
         results.append(M)
         print(f"{path}:")
         print("  spheres  floor   wall    floor/weight  height")
