@@ -1622,7 +1622,9 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   std::vector<ContactPoint> cps;
   std::vector<int> csrc, cwhich;    // per contact: the source (-1: a pair) and its sub-surface
   std::vector<int64_t> cimg;        //   a pair's image
-  auto pair_contact = [&](int i, int j, int64_t im) {
+  // (the event's own contact is a collision: no rolling or twisting resistance, as in a binary
+  // one; the group's contacts keep theirs, which hold a sphere struck on a rough floor)
+  auto pair_contact = [&](int i, int j, int64_t im, bool resist) {
     const int bi = body(i), bj = body(j);
     double off[3], dx[3];
     offset(im, off);
@@ -1637,12 +1639,17 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     c.gap = impact_gap(dist - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]), h, T_);
     c.rough = params_.spin && coeffs_ && coeffs_->e_t(type[i], type[j]) != 1.0;
     c.mu = coeffs_ ? coeffs_->friction(type[i], type[j]) : INF;
+    if (c.rough && resist) {    // (lengths: the coefficients times the effective radius)
+      const double reff = radius[i] * radius[j] / (radius[i] + radius[j]);
+      c.roll = coeffs_->rolling(type[i], type[j]) * reff;
+      c.twist = coeffs_->twisting(type[i], type[j]) * reff;
+    }
     cps.push_back(c);
     csrc.push_back(-1);
     cwhich.push_back(0);
     cimg.push_back(im);
   };
-  auto wall_contact = [&](int i, const SourcePoint &p, int src) {
+  auto wall_contact = [&](int i, const SourcePoint &p, int src, bool resist) {
     ContactPoint c;
     c.a = body(i);
     c.b = -1;
@@ -1659,6 +1666,11 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     }
     c.rough = params_.spin && p.rough;
     c.mu = p.mu;
+    if (c.rough && resist) {
+      c.roll = p.roll * radius[i];
+      c.twist = p.twist * radius[i];
+      copy3(p.wwall, c.wb);
+    }
     cps.push_back(c);
     csrc.push_back(src);
     cwhich.push_back(p.which);
@@ -1666,9 +1678,9 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   };
   // the event's own contact: it rebounds with en
   if (b >= 0)
-    pair_contact(a, b, img);
+    pair_contact(a, b, img, false);
   else
-    wall_contact(a, in, s);
+    wall_contact(a, in, s, false);
   // (or more: no closer than its gap allows by the step's end, which under gravity on a wall
   // is the held contacts' rule)
   {
@@ -1678,7 +1690,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     cps[0].gap = std::min(cps[0].gap, rebound);
   }
   // the other contacts of the moving spheres: with the spheres and the walls they touch
-  for (const Touch &c : touching) pair_contact(c.i, c.j, c.img);
+  for (const Touch &c : touching) pair_contact(c.i, c.j, c.img, true);
   for (int q = 0; q < nb; q++) {
     const int i = set[q];
     for (int src = 0; src < ns_; src++) {
@@ -1686,7 +1698,8 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
       const int np = sources_[src]->contact_points(i, epoch_ + t, h, &xs[3 * q], radius[i],
                                                    wtol * radius[i], pts, 8);
       for (int k = 0; k < np; k++)
-        if (!(b < 0 && i == a && src == s && pts[k].which == which)) wall_contact(i, pts[k], src);
+        if (!(b < 0 && i == a && src == s && pts[k].which == which))
+          wall_contact(i, pts[k], src, true);
     }
   }
   std::vector<int> order(cps.size());

@@ -671,6 +671,52 @@ TEST_F(ContactTest, ImpactAtAStepsEndPushesOutGently)
   for (int d : {0, 1, 2}) EXPECT_LT(std::fabs(s[9 + 3 + d]), 2.0 * u);
 }
 
+// An impact on a held group keeps the group's rolling and twisting resistance: a sphere B falls
+// at speed u on a sphere A held on a rough floor (mu 0.8, rolling and twisting 0.5), striking
+// it at alpha = 20 degrees from the vertical. Rigid statics hold A where it is (the floor's
+// friction 0.39 of its cap 1.09, the rolling torque 0.146 of its cap 0.34, per unit of u), so B
+// rebounds as from a fixed sphere: its normal velocity reversed times e_n = 0.5, its contact
+// point stopped (the solve's sticking: a tangential impulse of u sin(alpha) / 3.5, m = 1,
+// I = 1/10). Before, the impact's solve left the resistance out: A rolled away at 0.15 u and B
+// spun at 0.84 u instead of 0.51 u.
+TEST_F(ContactTest, ImpactOnAHeldGroupKeepsItsResistance)
+{
+  const double alpha = 20.0 * M_PI / 180.0, u0 = 1.0, d = 0.05, g = 1.0, T = 0.01, R = 0.5;
+  const double n[3] = {std::sin(alpha), 0.0, std::cos(alpha)};
+  commands(
+      {"units lj", "atom_style sphere", "boundary f f f", "region b block -4 4 -4 4 -1 4",
+       "create_box 1 b", "create_atoms 1 single 0 0 0.5 units box",
+       fmt::format("create_atoms 1 single {:.17g} 0 {:.17g} units box", n[0], 0.5 + n[2] + d)});
+  unit_spheres();
+  commands({"pair_coeff 1 1 0.5 0.5 0.5 roll 0.1 twist 0.1", "group b id 2",
+            fmt::format("velocity b set 0 0 {}", -u0),
+            "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
+            "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.8 roll 0.5 twist 0.5",
+            fmt::format("timestep {}", T), "run 10 post no"});
+  // B meets A at tau: d = u0 tau + g tau^2 / 2, at speed u
+  const double tau = (-u0 + std::sqrt(u0 * u0 + 2.0 * g * d)) / g, u = u0 + g * tau;
+  ASSERT_LT(tau, 10 * T);
+  EXPECT_EQ(fixvec("hs", 2), 1.0);    // (the impact)
+  const auto s = global_state(lmp);
+  for (int k = 3; k < 9; k++) EXPECT_NEAR(s[k], 0.0, 1e-9) << "A, " << k;
+  // B after the impact, then in free flight until the run's end (to the first order in the
+  // step of the time integration of a sphere that takes part in a solve: g T)
+  const double vin[3] = {0.0, 0.0, -u}, vn = -u * n[2];
+  double vt[3], v[3], w[3];
+  for (int k = 0; k < 3; k++) vt[k] = vin[k] - vn * n[k];
+  const double jt = 1.0 / 3.5;    // (of the slip: the tangential impulse over the slip)
+  for (int k = 0; k < 3; k++) v[k] = -0.5 * vn * n[k] + vt[k] * (1.0 - jt);
+  // the impulse -jt vt at the contact point -R n: w = (-R n) x (-jt vt) / I
+  w[0] = 10.0 * R * jt * (n[1] * vt[2] - n[2] * vt[1]);
+  w[1] = 10.0 * R * jt * (n[2] * vt[0] - n[0] * vt[2]);
+  w[2] = 10.0 * R * jt * (n[0] * vt[1] - n[1] * vt[0]);
+  v[2] -= g * (10 * T - tau);
+  for (int k = 0; k < 3; k++) {
+    EXPECT_NEAR(s[9 + 3 + k], v[k], g * T) << "B's velocity, " << k;
+    EXPECT_NEAR(s[9 + 6 + k], w[k], g * T) << "B's spin, " << k;
+  }
+}
+
 }    // namespace
 
 namespace {
