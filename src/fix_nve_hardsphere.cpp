@@ -1430,8 +1430,23 @@ void FixNVEHardsphere::check_overlaps(bool mid_run)
     if (found && (dom || comm->me == 0)) error->warning(FLERR, msg);
   };
 
-  // spheres behind or inside walls
-  auto pen = engine->find_penetrations(1e-9, current_time(), 5);
+  // spheres behind or inside walls (with contact yes, within contact_gap: the solve holds such
+  // contacts and pushes the spheres out, as it does after a step it did not solve to its
+  // tolerance; said once in the log, not an error)
+  const double tol = std::max(1e-9, held_overlap());
+  if (!mid_run && contacts && comm->me == 0) {
+    const auto small_pen = engine->find_penetrations(1e-9, current_time(), 1);
+    const auto small_ov = engine->find_overlaps(1e-9, 1);
+    if (!small_pen.empty() || !small_ov.empty())
+      utils::logmesg(lmp,
+                     "Fix nve/hardsphere: spheres overlap each other or walls at step {} by less "
+                     "than contact_gap = {} radii (first: atom {}, {:.3g}); the contact solve "
+                     "pushes them out\n",
+                     update->ntimestep, contact_gap,
+                     small_pen.empty() ? tag(small_ov[0].i) : tag(small_pen[0].i),
+                     small_pen.empty() ? small_ov[0].depth : small_pen[0].depth);
+  }
+  auto pen = engine->find_penetrations(tol, current_time(), 5);
   if (dom) {
     std::vector<HardSphere::EventEngine::Penetration> mine;
     for (const auto &p : pen)
@@ -1447,8 +1462,7 @@ void FixNVEHardsphere::check_overlaps(bool mid_run)
   msg += " Move the atoms or the walls, or use 'overlap warn' or 'overlap ignore'";
   report(msg, !pen.empty());
 
-  // (held contacts: within the 1e-9 diameters that the solve keeps overlaps to)
-  auto ov = engine->find_overlaps(contacts ? 1e-9 : 1e-10, 5);
+  auto ov = engine->find_overlaps(contacts ? tol : 1e-10, 5);
   msg = fmt::format("Fix nve/hardsphere found overlapping spheres at step {}:", update->ntimestep);
   for (const auto &o : ov)
     msg += fmt::format(" atoms {} ({:.6g} {:.6g} {:.6g}) and {} ({:.6g} {:.6g} {:.6g}) overlap by "

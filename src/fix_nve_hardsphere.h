@@ -65,6 +65,9 @@ class FixNVEHardsphere : public Fix {
   const std::vector<int> &engine_mask() const;
   // atom ID of the sphere at engine index s in the last drift
   tagint tag_of(int s) const;
+  // the overlap (in radii) that the contact solve holds and pushes out: contact_gap with
+  // contact yes, else 0 (every overlap is an invalid state)
+  double held_overlap() const { return contacts ? contact_gap : 0.0; }
   // the drift acceleration (zero in linear drift mode) and the absolute time of this step
   const double *drift_gravity() const { return gdrift; }
   // whether each rank resolves only its own spheres' events (their tallies must be summed)

@@ -20,6 +20,7 @@
 
 #include "hs_wall.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -430,6 +431,8 @@ void FixWallHardsphere::init()
     if (!nve) continue;
     nve->add_source(wall, id);
     wall->mask = &nve->engine_mask();
+    // (with contact yes a sphere within contact_gap behind the wall is the solve's to push out)
+    wall->behind_tol = std::max(1e-9, nve->held_overlap());
     attached.emplace_back(f->id);
   }
   if (attached.empty())

@@ -671,6 +671,38 @@ TEST_F(ContactTest, ImpactAtAStepsEndPushesOutGently)
   for (int d : {0, 1, 2}) EXPECT_LT(std::fabs(s[9 + 3 + d]), 2.0 * u);
 }
 
+// Overlaps within contact_gap (an unconverged solve leaves such, 1e-9 to 1e-5 D, in a moving
+// bed) are the solve's to push out, not bad input: a run that starts with a column of two
+// spheres 1e-7 D into each other and 1e-7 D into the floor (a silo or heap filled batch by
+// batch starts a run from each batch's end) runs and pushes them out; beyond contact_gap an
+// overlap is still an error, and without contact yes every overlap is one.
+TEST_F(ContactTest, SmallOverlapsAreTheSolvesToPushOut)
+{
+  const double d = 1e-7;
+  auto setup = [&](double depth, const std::string &contact) {
+    destroy();
+    create();
+    commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -3 3 -3 3 -1 5",
+              "create_box 1 b", fmt::format("create_atoms 1 single 0 0 {} units box", 0.5 - depth),
+              fmt::format("create_atoms 1 single 0 0 {} units box", 1.5 - 2.0 * depth)});
+    unit_spheres();
+    commands({"pair_coeff 1 1 0.5 0.5 0.5",
+              "fix hs all nve/hardsphere gravity 0 0 -1 contact " + contact,
+              "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.5", "timestep 0.01"});
+  };
+  setup(d, "yes");
+  command("run 20 post no");
+  const auto s = global_state(lmp);
+  EXPECT_GT(s[2], 0.5 - 1e-9);
+  EXPECT_GT(s[9 + 2] - s[2], 1.0 - 1e-9);
+  EXPECT_NEAR(-fixvec("floor", 5), 2.0, 1e-6);
+  EXPECT_EQ(fixvec("hs", 2) + fixvec("hs", 4), 0.0);
+  setup(0.01, "yes");    // (contact_gap 1e-3 of a radius: 5e-4 D)
+  EXPECT_LMP_ERROR("behind walls", command("run 1 post no"));
+  setup(d, "no");
+  EXPECT_LMP_ERROR("behind walls", command("run 1 post no"));
+}
+
 // An impact on a held group keeps the group's rolling and twisting resistance: a sphere B falls
 // at speed u on a sphere A held on a rough floor (mu 0.8, rolling and twisting 0.5), striking
 // it at alpha = 20 degrees from the vertical. Rigid statics hold A where it is (the floor's
