@@ -20,6 +20,18 @@
 //   beta = 1 - (7/2) mu_f (1 + e_n) |u_n| / |u_t|  (> e_t),
 // and the loss is that of e_t replaced by beta. mu_f = infinity (the default) is no cap: the
 // arithmetic of the model without friction, to the last bit.
+//
+// Rolling and twisting resistance (Resistance: lengths, the coefficients times the effective
+// radius; rough collisions only): an angular impulse M on body 1 (-M on body 2) that holds the
+// relative spin w1 - w2 (a wall's own spin for body 2) at zero, its part across n (rolling) capped
+// at roll |J_n| and its part along n (twisting) at twist |J_n|, as the contact solve of enduring
+// contacts has it. M and the tangential impulse are found together (a rolling sphere's spin and
+// its slip on a wall are coupled: stopping one moves the other), by block Gauss-Seidel between
+// the tangential impulse (its Walton target e_t u_t, capped at mu_f |J_n|) and M (its caps),
+// each block exact; where that would give the tangential and rotational motion energy (a
+// reversing e_t with a spin against the slip), Walton's impulse comes first and M after it,
+// which only dissipates. Without resistance (both 0, the default) the arithmetic is that of the
+// model without it, to the last bit.
 
 #ifndef HS_COLLISION_H
 #define HS_COLLISION_H
@@ -34,18 +46,25 @@ struct CollisionResult {
   double dissipated;    // kinetic energy lost
 };
 
+struct Resistance {
+  double roll = 0.0, twist = 0.0;    // lengths: the coefficients times the effective radius
+  const double *wwall = nullptr;     // collide_wall: the wall's angular velocity (null: none)
+};
+
 // Two spheres. v1, v2, w1, w2 are updated in place; w1 and w2 may be null when spin is false.
 CollisionResult collide_spheres(const double *n, double m1, double m2, double r1, double r2,
                                 double *v1, double *v2, double *w1, double *w2, double en,
                                 double et, bool spin,
-                                double friction = std::numeric_limits<double>::infinity());
+                                double friction = std::numeric_limits<double>::infinity(),
+                                const Resistance &res = Resistance());
 
 // A sphere (body 1) against a wall of infinite mass. n points from the sphere centre to the wall
 // contact point; vwall is the velocity of the wall's material point at the contact (translation,
 // oscillation, rotation). w may be null when spin is false.
 CollisionResult collide_wall(const double *n, double m, double r, double *v, double *w,
                              const double *vwall, double en, double et, bool spin,
-                             double friction = std::numeric_limits<double>::infinity());
+                             double friction = std::numeric_limits<double>::infinity(),
+                             const Resistance &res = Resistance());
 
 }    // namespace HardSphere
 

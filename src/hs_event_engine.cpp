@@ -737,9 +737,15 @@ void EventEngine::collide(int i, StepStats &st)
       wa[d] = w[3 * a + d];
       wb[d] = w[3 * b + d];
     }
-  CollisionResult res =
-      collide_spheres(nrm, mass[a], mass[b], radius[a], radius[b], va, vb, spin ? wa : nullptr,
-                      spin ? wb : nullptr, en, et, spin, spin ? coeffs_->friction(ta, tb) : INF);
+  Resistance rs;    // (rolling and twisting resistance: the coefficients times R_eff)
+  if (spin) {
+    const double reff = radius[a] * radius[b] / (radius[a] + radius[b]);
+    rs.roll = coeffs_->rolling(ta, tb) * reff;
+    rs.twist = coeffs_->twisting(ta, tb) * reff;
+  }
+  CollisionResult res = collide_spheres(nrm, mass[a], mass[b], radius[a], radius[b], va, vb,
+                                        spin ? wa : nullptr, spin ? wb : nullptr, en, et, spin,
+                                        spin ? coeffs_->friction(ta, tb) : INF, rs);
   if (tally) {
     st.dissipated += res.dissipated;
     st.collisions++;
@@ -1622,9 +1628,9 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   std::vector<ContactPoint> cps;
   std::vector<int> csrc, cwhich;    // per contact: the source (-1: a pair) and its sub-surface
   std::vector<int64_t> cimg;        //   a pair's image
-  // (the event's own contact is a collision: no rolling or twisting resistance, as in a binary
-  // one; the group's contacts keep theirs, which hold a sphere struck on a rough floor)
-  auto pair_contact = [&](int i, int j, int64_t im, bool resist) {
+  // (every contact with its rolling and twisting resistance, the event's own as in a binary
+  // collision; the group's hold a sphere struck on a rough floor)
+  auto pair_contact = [&](int i, int j, int64_t im) {
     const int bi = body(i), bj = body(j);
     double off[3], dx[3];
     offset(im, off);
@@ -1639,7 +1645,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     c.gap = impact_gap(dist - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]), h, T_);
     c.rough = params_.spin && coeffs_ && coeffs_->e_t(type[i], type[j]) != 1.0;
     c.mu = coeffs_ ? coeffs_->friction(type[i], type[j]) : INF;
-    if (c.rough && resist) {    // (lengths: the coefficients times the effective radius)
+    if (c.rough) {    // (lengths: the coefficients times the effective radius)
       const double reff = radius[i] * radius[j] / (radius[i] + radius[j]);
       c.roll = coeffs_->rolling(type[i], type[j]) * reff;
       c.twist = coeffs_->twisting(type[i], type[j]) * reff;
@@ -1649,7 +1655,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     cwhich.push_back(0);
     cimg.push_back(im);
   };
-  auto wall_contact = [&](int i, const SourcePoint &p, int src, bool resist) {
+  auto wall_contact = [&](int i, const SourcePoint &p, int src) {
     ContactPoint c;
     c.a = body(i);
     c.b = -1;
@@ -1666,7 +1672,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     }
     c.rough = params_.spin && p.rough;
     c.mu = p.mu;
-    if (c.rough && resist) {
+    if (c.rough) {
       c.roll = p.roll * radius[i];
       c.twist = p.twist * radius[i];
       copy3(p.wwall, c.wb);
@@ -1678,9 +1684,9 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
   };
   // the event's own contact: it rebounds with en
   if (b >= 0)
-    pair_contact(a, b, img, false);
+    pair_contact(a, b, img);
   else
-    wall_contact(a, in, s, false);
+    wall_contact(a, in, s);
   // (or more: no closer than its gap allows by the step's end, which under gravity on a wall
   // is the held contacts' rule)
   {
@@ -1690,7 +1696,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     cps[0].gap = std::min(cps[0].gap, rebound);
   }
   // the other contacts of the moving spheres: with the spheres and the walls they touch
-  for (const Touch &c : touching) pair_contact(c.i, c.j, c.img, true);
+  for (const Touch &c : touching) pair_contact(c.i, c.j, c.img);
   for (int q = 0; q < nb; q++) {
     const int i = set[q];
     for (int src = 0; src < ns_; src++) {
@@ -1698,8 +1704,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
       const int np = sources_[src]->contact_points(i, epoch_ + t, h, &xs[3 * q], radius[i],
                                                    wtol * radius[i], pts, 8);
       for (int k = 0; k < np; k++)
-        if (!(b < 0 && i == a && src == s && pts[k].which == which))
-          wall_contact(i, pts[k], src, true);
+        if (!(b < 0 && i == a && src == s && pts[k].which == which)) wall_contact(i, pts[k], src);
     }
   }
   std::vector<int> order(cps.size());

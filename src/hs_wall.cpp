@@ -798,8 +798,15 @@ SourceResult Wall::resolve(int, double t, int which, const double *x, double *v,
   }
   if (e_n * un < vsep) e_n = vsep / un;    // may exceed 1: lifts a slow sphere to vsep
   const bool spin = c.spin && e_t != 1.0;
+  Resistance rs;    // (the coefficients times the sphere's radius; the surface's own spin)
+  const double wwall[3] = {s.spin * s.n[0], s.spin * s.n[1], s.spin * s.n[2]};
+  if (spin) {
+    rs.roll = roll * radius;
+    rs.twist = twist * radius;
+    rs.wwall = wwall;
+  }
   const CollisionResult res =
-      collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin, mu);
+      collide_wall(nc, mass, radius, v, spin ? w : nullptr, vwall, e_n, e_t, spin, mu, rs);
   out.dissipated = res.dissipated;
   if (!c.tally) return out;
   hits_step[which] += 1.0;

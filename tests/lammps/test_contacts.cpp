@@ -671,6 +671,44 @@ TEST_F(ContactTest, ImpactAtAStepsEndPushesOutGently)
   for (int d : {0, 1, 2}) EXPECT_LT(std::fabs(s[9 + 3 + d]), 2.0 * u);
 }
 
+// Collisions take the rolling and twisting resistance of the pair and the wall (pair_coeff and
+// fix wall/hardsphere roll, twist), without contact yes: a sphere landing on a floor with slip
+// u = 0.8 and no spin stops slipping and spinning together, its velocity along the floor
+// e_t u (e_t = -0.55: sent back); two equal spheres meeting head-on with opposite spins about
+// their line of centres (twisting) leave with the same spin (caps not reached).
+TEST_F(ContactTest, CollisionsTakeTheResistance)
+{
+  const double et = -0.55;
+  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -4 4 -4 4 -1 4",
+            "create_box 1 b", "create_atoms 1 single 0 0 0.6 units box"});
+  unit_spheres();
+  commands(
+      {fmt::format("pair_coeff 1 1 0.5 {}", et), "velocity all set 0.8 0 -2",
+       "fix hs all nve/hardsphere",
+       fmt::format("fix floor all wall/hardsphere 0.5 {} plane 0 0 0 0 0 1 roll 10 twist 10", et),
+       "timestep 0.1", "run 1 post no"});
+  auto s = global_state(lmp);
+  EXPECT_EQ(fixvec("hs", 4), 1.0);
+  EXPECT_NEAR(s[3], et * 0.8, 1e-12);
+  EXPECT_NEAR(s[5], 1.0, 1e-12);
+  for (int d = 6; d < 9; d++) EXPECT_NEAR(s[d], 0.0, 1e-12) << d;
+  destroy();
+  create();
+  commands({"units lj", "atom_style sphere", "boundary f f f", "region b block -4 4 -4 4 -4 4",
+            "create_box 1 b", "create_atoms 1 single -0.6 0 0 units box",
+            "create_atoms 1 single 0.6 0 0 units box"});
+  unit_spheres();
+  commands({"pair_coeff 1 1 0.5 0.5 roll 10 twist 10", "group a id 1", "group b id 2",
+            "velocity a set 1 0 0", "velocity b set -1 0 0", "set atom 1 omega 2 0 0",
+            "set atom 2 omega -2 0 0", "fix hs all nve/hardsphere", "timestep 0.2",
+            "run 1 post no"});
+  s = global_state(lmp);
+  EXPECT_EQ(fixvec("hs", 2), 1.0);
+  EXPECT_NEAR(s[6], 0.0, 1e-12);    // (the relative spin stopped; the total was 0)
+  EXPECT_NEAR(s[9 + 6], 0.0, 1e-12);
+  EXPECT_NEAR(s[3], -0.5, 1e-12);
+}
+
 // Overlaps within contact_gap (an unconverged solve leaves such, 1e-9 to 1e-5 D, in a moving
 // bed) are the solve's to push out, not bad input: a run that starts with a column of two
 // spheres 1e-7 D into each other and 1e-7 D into the floor (a silo or heap filled batch by
@@ -705,7 +743,8 @@ TEST_F(ContactTest, SmallOverlapsAreTheSolvesToPushOut)
 
 // An impact on a held group keeps the group's rolling and twisting resistance: a sphere B falls
 // at speed u on a sphere A held on a rough floor (mu 0.8, rolling and twisting 0.5), striking
-// it at alpha = 20 degrees from the vertical. Rigid statics hold A where it is (the floor's
+// it at alpha = 20 degrees from the vertical (the pair without resistance of its own, so that
+// B's rebound has a closed form). Rigid statics hold A where it is (the floor's
 // friction 0.39 of its cap 1.09, the rolling torque 0.146 of its cap 0.34, per unit of u), so B
 // rebounds as from a fixed sphere: its normal velocity reversed times e_n = 0.5, its contact
 // point stopped (the solve's sticking: a tangential impulse of u sin(alpha) / 3.5, m = 1,
@@ -720,7 +759,7 @@ TEST_F(ContactTest, ImpactOnAHeldGroupKeepsItsResistance)
        "create_box 1 b", "create_atoms 1 single 0 0 0.5 units box",
        fmt::format("create_atoms 1 single {:.17g} 0 {:.17g} units box", n[0], 0.5 + n[2] + d)});
   unit_spheres();
-  commands({"pair_coeff 1 1 0.5 0.5 0.5 roll 0.1 twist 0.1", "group b id 2",
+  commands({"pair_coeff 1 1 0.5 0.5 0.5", "group b id 2",
             fmt::format("velocity b set 0 0 {}", -u0),
             "fix hs all nve/hardsphere gravity 0 0 -1 contact yes",
             "fix floor all wall/hardsphere 0.5 0.5 plane 0 0 0 0 0 1 mu 0.8 roll 0.5 twist 0.5",

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 using namespace HardSphere;
 
@@ -240,3 +241,174 @@ TEST(Collision, CoulombFrictionCapsTheTangentialImpulse)
     for (int k = 0; k < 3; k++) EXPECT_NEAR(u1[k] - un1 * n[k], ut0[k], 1e-13);
   }
 }
+
+namespace {
+
+// Rolling and twisting resistance in collisions: the angular impulse M (capped at roll |J_n|
+// across n and twist |J_n| along it) found together with the tangential impulse.
+// A sphere landing on a still floor with slip u and no spin, friction unbounded, resistance
+// never at its caps: slip and spin stop together, so its velocity along the floor becomes e_t u
+// (a reversing e_t sends it back, as Hertz-Mindlin spheres with rolling resistance do) and its
+// spin 0; the floor's torque impulse about the contact point is M.
+TEST(Collision, ResistanceStopsSlipAndSpinTogether)
+{
+  const double n[3] = {0, 0, -1}, vw[3] = {0, 0, 0};
+  for (double et : {-0.55, 0.0, 0.5}) {
+    Body a{1.0, 0.5, {0, 0, 0}, {0.8, 0.0, -2.0}, {0, 0, 0}};
+    const double pc[3] = {0, 0, -a.r};
+    double L0[3];
+    ang_mom(a, pc, L0);
+    const double k0 = kinetic(a);
+    Resistance rs;
+    rs.roll = rs.twist = 10.0;
+    const CollisionResult res = collide_wall(n, a.m, a.r, a.v, a.w, vw, 0.5, et, true,
+                                             std::numeric_limits<double>::infinity(), rs);
+    EXPECT_NEAR(a.v[0], et * 0.8, 1e-13) << et;
+    EXPECT_NEAR(a.v[2], 1.0, 1e-13);
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(a.w[k], 0.0, 1e-13) << et;
+    EXPECT_NEAR(res.dissipated, k0 - kinetic(a), 1e-13);
+    // the impulse is the momentum change; the torque impulse about the contact point is M, and
+    // M is within its cap
+    EXPECT_NEAR(res.impulse[0], a.m * (et - 1.0) * 0.8, 1e-13);
+    double L1[3];
+    ang_mom(a, pc, L1);
+    const double M = L1[1] - L0[1];
+    EXPECT_LE(std::fabs(M), rs.roll * std::fabs(res.impulse[2]) * (1.0 + 1e-12));
+  }
+}
+
+// At the cap: with rolling resistance mu_r R small, the floor's torque impulse about the contact
+// point is exactly mu_r R |J_n| (against the spin the friction gives), and the slip then follows
+// from the sphere's momentum balance: v' = v + J_t/m, w' with I dw = R (n x J_t) + M. Sticking
+// friction (unbounded) makes the contact point's slip e_t u; a sphere rolling onto the floor with
+// backspin keeps energy from growing; twisting alone stops a spin about the normal up to its cap.
+TEST(Collision, ResistanceAtItsCap)
+{
+  const double n[3] = {0, 0, -1}, vw[3] = {0, 0, 0}, et = -0.5, en = 0.5, roll = 0.02;
+  Body a{1.0, 0.5, {0, 0, 0}, {0.8, 0.0, -2.0}, {0, 0, 0}};
+  const double pc[3] = {0, 0, -a.r};
+  double L0[3];
+  ang_mom(a, pc, L0);
+  Resistance rs;
+  rs.roll = roll;
+  const CollisionResult res = collide_wall(n, a.m, a.r, a.v, a.w, vw, en, et, true,
+                                           std::numeric_limits<double>::infinity(), rs);
+  const double jn = a.m * (1.0 + en) * 2.0;
+  EXPECT_NEAR(res.impulse[2], jn, 1e-13);
+  double L1[3];
+  ang_mom(a, pc, L1);
+  EXPECT_NEAR(std::fabs(L1[1] - L0[1]), roll * jn, 1e-13);    // at the cap
+  // the contact point's slip: e_t u (sticking friction, target met)
+  double ua[3];
+  point_velocity(a, pc, ua);
+  EXPECT_NEAR(ua[0], et * 0.8, 1e-12);
+  // twisting: a sphere spinning about the normal, landing, stops spinning by twist |J_n| / I
+  Body b{1.0, 0.5, {0, 0, 0}, {0.0, 0.0, -2.0}, {0, 0, 3.0}};
+  Resistance rw;
+  rw.twist = 0.01;
+  collide_wall(n, b.m, b.r, b.v, b.w, vw, en, et, true, std::numeric_limits<double>::infinity(),
+               rw);
+  EXPECT_NEAR(b.w[2], 3.0 - 0.01 * jn / b.inertia(), 1e-12);
+  // never an energy gain: random states, restitutions, caps and spinning walls
+  unsigned s = 12345;
+  auto rnd = [&]() {
+    s = s * 1103515245u + 12345u;
+    return ((s >> 8) & 0xFFFF) / 65535.0 * 2.0 - 1.0;
+  };
+  for (int trial = 0; trial < 2000; trial++) {
+    Body c{1.0 + 0.5 * rnd(),
+           0.5 + 0.2 * rnd(),
+           {0, 0, 0},
+           {rnd(), rnd(), -1.0 + 0.5 * rnd()},
+           {3 * rnd(), 3 * rnd(), 3 * rnd()}};
+    const double ww[3] = {0.0, 0.0, 2.0 * rnd()};
+    Resistance rr;
+    rr.roll = 0.2 * (1.0 + rnd());
+    rr.twist = 0.2 * (1.0 + rnd());
+    rr.wwall = ww;
+    const double vwall[3] = {0.3 * rnd(), 0.3 * rnd(), 0.0};
+    const double k0 = kinetic(c);
+    const double e = rnd();
+    const double pcc[3] = {0, 0, -c.r};
+    double Lc0[3], Lc1[3];
+    ang_mom(c, pcc, Lc0);
+    const CollisionResult r = collide_wall(n, c.m, c.r, c.v, c.w, vwall, 0.5 + 0.5 * rnd(), e, true,
+                                           0.5 * (1.0 + rnd()), rr);
+    ang_mom(c, pcc, Lc1);
+    // (the energy a moving, spinning wall gives: the impulse times its velocity, the torque
+    // impulse about the contact point, M, times its spin)
+    const double wallwork = dot3(r.impulse, vwall) + (Lc1[2] - Lc0[2]) * ww[2];
+    EXPECT_GE(r.dissipated, -1e-12) << trial;
+    EXPECT_NEAR(r.dissipated, k0 - kinetic(c) + wallwork, 1e-10) << trial;
+  }
+}
+
+// Two spheres: linear and angular momentum are conserved (M and -M, J and -J at the same point),
+// the relative spin stops where the caps allow, the energy never grows; equal spheres decouple:
+// their slip follows Walton's e_t exactly.
+TEST(Collision, ResistanceBetweenSpheres)
+{
+  unsigned s = 777;
+  auto rnd = [&]() {
+    s = s * 1103515245u + 12345u;
+    return ((s >> 8) & 0xFFFF) / 65535.0 * 2.0 - 1.0;
+  };
+  for (int trial = 0; trial < 2000; trial++) {
+    double n[3] = {rnd(), rnd(), rnd()};
+    const double ln = std::sqrt(dot3(n, n));
+    for (double &x : n) x /= ln;
+    const bool equal = trial % 2 == 0;
+    Body a{1.0, 0.5, {0, 0, 0}, {rnd(), rnd(), rnd()}, {3 * rnd(), 3 * rnd(), 3 * rnd()}};
+    Body b{equal ? 1.0 : 1.5 + rnd(),
+           equal ? 0.5 : 0.7 + 0.2 * rnd(),
+           {0, 0, 0},
+           {rnd(), rnd(), rnd()},
+           {3 * rnd(), 3 * rnd(), 3 * rnd()}};
+    for (int k = 0; k < 3; k++) b.x[k] = (a.r + b.r) * n[k];
+    // approaching
+    const double gap = 0.1 - dot3(a.v, n) + dot3(b.v, n);
+    if (gap > 0.0)
+      for (int k = 0; k < 3; k++) a.v[k] += gap * n[k];
+    const double pc[3] = {a.r * n[0], a.r * n[1], a.r * n[2]};
+    double ua0[3], ub0[3];
+    point_velocity(a, pc, ua0);
+    point_velocity(b, pc, ub0);
+    double La[3], Lb[3], P0[3];
+    ang_mom(a, pc, La);
+    ang_mom(b, pc, Lb);
+    for (int k = 0; k < 3; k++) P0[k] = a.m * a.v[k] + b.m * b.v[k];
+    const double k0 = kinetic(a) + kinetic(b);
+    Resistance rr;
+    rr.roll = equal ? 10.0 : 0.1 * (1.0 + rnd());
+    rr.twist = equal ? 10.0 : 0.1 * (1.0 + rnd());
+    const double et = rnd();
+    const CollisionResult r = collide_spheres(n, a.m, b.m, a.r, b.r, a.v, b.v, a.w, b.w, 0.7, et,
+                                              true, std::numeric_limits<double>::infinity(), rr);
+    double La1[3], Lb1[3];
+    ang_mom(a, pc, La1);
+    ang_mom(b, pc, Lb1);
+    for (int k = 0; k < 3; k++) {
+      EXPECT_NEAR(a.m * a.v[k] + b.m * b.v[k], P0[k], 1e-12) << trial;
+      EXPECT_NEAR(La1[k] + Lb1[k], La[k] + Lb[k], 1e-12) << trial;
+    }
+    EXPECT_GE(r.dissipated, -1e-12) << trial;
+    EXPECT_NEAR(r.dissipated, k0 - kinetic(a) - kinetic(b), 1e-11) << trial;
+    if (equal) {    // decoupled, caps never reached: Walton's slip, no relative spin
+      double ua[3], ub[3];
+      point_velocity(a, pc, ua);
+      point_velocity(b, pc, ub);
+      double u0[3], u1[3];
+      for (int k = 0; k < 3; k++) {
+        u0[k] = ua0[k] - ub0[k];
+        u1[k] = ua[k] - ub[k];
+      }
+      const double un0 = dot3(u0, n), un1 = dot3(u1, n);
+      for (int k = 0; k < 3; k++) {
+        EXPECT_NEAR(u1[k] - un1 * n[k], et * (u0[k] - un0 * n[k]), 1e-12) << trial;
+        EXPECT_NEAR(a.w[k], b.w[k], 1e-12) << trial;
+      }
+    }
+  }
+}
+
+}    // namespace
