@@ -100,6 +100,34 @@ add_test(NAME example_silo_granular
     -var nfill 3 -var layers 4)
 set_tests_properties(example_silo_granular PROPERTIES LABELS examples TIMEOUT 300)
 
+# The heap (examples/heap), 12 batches of 10: it comes to rest (kinetic energy below 1e-5 per
+# sphere) on enduring contacts without a guard, and tools/repose.py finds its angle between 9
+# and 20 degrees (measured 13.6 with hard spheres, 14.9 with GRANULAR; 5 to 8 before collisions
+# took the rolling resistance; the comparison over replicas of larger heaps is bench/heap.sh's);
+# the same for the GRANULAR deck
+set(HEAP_CHECK "/^HEAP:/ { n = \$3 + 0; ke = \$7 + 0; g = \$9; f = 1 }
+     /^REPOSE:/ { a = \$3 + 0; r = 1 }
+     END { if (!f || !r || n != 120 || ke > 1e-5 * n || (g != \"\" && g != 0) || a < 9 || a > 20) exit 1 }")
+add_test(NAME example_heap
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_heap.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR} in.heap "${HEAP_CHECK}" -var nfeed 12)
+set_tests_properties(example_heap PROPERTIES LABELS examples TIMEOUT 300)
+add_test(NAME example_heap_granular
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_heap.sh $<TARGET_FILE:LAMMPS::lmp>
+    $<TARGET_FILE:hardsphereplugin> ${PROJECT_SOURCE_DIR} in.heap_granular "${HEAP_CHECK}"
+    -var nfeed 12)
+set_tests_properties(example_heap_granular PROPERTIES LABELS examples TIMEOUT 300)
+
+# tools/repose.py: the angle of repose of synthetic heaps of known slope, replica sets compared
+add_test(NAME repose_tool
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_repose.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(repose_tool PROPERTIES LABELS unit TIMEOUT 60)
+
+# tools/packing.py: lattices of known packing fraction, exactly; replica sets compared
+add_test(NAME packing_tool
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_packing.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(packing_tool PROPERTIES LABELS unit TIMEOUT 60)
+
 # tools/janssen.py: Janssen's saturation mass fitted back from fills made by the law itself,
 # replica sets compared on twice their combined standard error
 add_test(NAME janssen_tool

@@ -25,6 +25,7 @@ Examples (examples/<name>/):
   rubble_pile     a self-gravitating cloud collapsing into a rubble pile
   pour            36 spheres poured into a box come to rest on enduring contacts (contact yes)
   silo            a silo filled in batches: the floor's share of the weight saturates (Janssen)
+  heap            a heap poured onto a rough floor; tools/repose.py measures its angle of repose
 For an example run from its input deck ARGS are passed to lmp (e.g. -var name value).
 
 Options:
