@@ -5,7 +5,7 @@
 # overrides the list 4928 1001 1002 ...), two runs at a time; tools/repose.py measures each heap
 # and compares the replica means (twice their combined standard error, and the issue's 2
 # degrees). Run time against error: the first seed also with contact_iter 1000 (the default).
-# Writes bench/out/heap.md with the wall time of each model. Not a test (about an hour on two
+# Writes bench/out/heap.md with the wall time of each model. Not a test (about 1.5 hours on two
 # cores). NFEED overrides the batches.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
