@@ -737,12 +737,8 @@ void EventEngine::collide(int i, StepStats &st)
       wa[d] = w[3 * a + d];
       wb[d] = w[3 * b + d];
     }
-  Resistance rs;    // (rolling and twisting resistance: the coefficients times R_eff)
-  if (spin) {
-    const double reff = radius[a] * radius[b] / (radius[a] + radius[b]);
-    rs.roll = coeffs_->rolling(ta, tb) * reff;
-    rs.twist = coeffs_->twisting(ta, tb) * reff;
-  }
+  Resistance rs;
+  if (spin) pair_resistance(a, b, rs.roll, rs.twist);
   CollisionResult res = collide_spheres(nrm, mass[a], mass[b], radius[a], radius[b], va, vb,
                                         spin ? wa : nullptr, spin ? wb : nullptr, en, et, spin,
                                         spin ? coeffs_->friction(ta, tb) : INF, rs);
@@ -1645,11 +1641,7 @@ bool EventEngine::group_impact(int a, int b, int64_t img, int s, int which, doub
     c.gap = impact_gap(dist - radius[i] - radius[j], 0.5 * (radius[i] + radius[j]), h, T_);
     c.rough = params_.spin && coeffs_ && coeffs_->e_t(type[i], type[j]) != 1.0;
     c.mu = coeffs_ ? coeffs_->friction(type[i], type[j]) : INF;
-    if (c.rough) {    // (lengths: the coefficients times the effective radius)
-      const double reff = radius[i] * radius[j] / (radius[i] + radius[j]);
-      c.roll = coeffs_->rolling(type[i], type[j]) * reff;
-      c.twist = coeffs_->twisting(type[i], type[j]) * reff;
-    }
+    if (c.rough) pair_resistance(i, j, c.roll, c.twist);
     cps.push_back(c);
     csrc.push_back(-1);
     cwhich.push_back(0);
@@ -2140,11 +2132,7 @@ void EventEngine::contact_phase(double t, StepStats &st)
       const int ti = type[i], tj = type[j];
       c.c.rough = params_.spin && coeffs_ && coeffs_->e_t(ti, tj) != 1.0;
       c.c.mu = coeffs_ ? coeffs_->friction(ti, tj) : INF;
-      if (c.c.rough && coeffs_) {    // (lengths: the coefficients times the effective radius)
-        const double reff = radius[i] * radius[j] / sigma;
-        c.c.roll = coeffs_->rolling(ti, tj) * reff;
-        c.c.twist = coeffs_->twisting(ti, tj) * reff;
-      }
+      if (c.c.rough) pair_resistance(i, j, c.c.roll, c.c.twist);
       cand.push_back(c);
     }
     for (int s = 0; s < ns_; s++) {

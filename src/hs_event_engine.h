@@ -722,6 +722,14 @@ class EventEngine {
                     SourcePoint &out) const;
   // an event of a sphere held in a group: the impact resolved over the group near it
   std::vector<int> in_set_;    // group_impact(): each sphere's body there, from 1 (0: none)
+  // rolling and twisting resistance of the pair i, j as lengths: the pair's coefficients times
+  // the effective radius R_i R_j / (R_i + R_j)
+  void pair_resistance(int i, int j, double &roll, double &twist) const
+  {
+    const double reff = radius[i] * radius[j] / (radius[i] + radius[j]);
+    roll = coeffs_->rolling(type[i], type[j]) * reff;
+    twist = coeffs_->twisting(type[i], type[j]) * reff;
+  }
   bool group_impact(int a, int b, int64_t img, int s, int which, double t, double en,
                     StepStats &st);
   void predict_source(int i, int s, double t, bool may_defer = false);
